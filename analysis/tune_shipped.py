@@ -3,7 +3,7 @@
     python analysis/tune_shipped.py RIDER [TYRE ...] [--speeds 10:80:8] [--maxiter N]
         [--popsize N] [--roll DEG] [--margin RATE]
         [--horizon S] [--settle S FRACTION] [--overshoot FRACTION] [--turn-up-to SPEED]
-        [--out DIR]
+        [--setpoint-weights-only] [--out DIR]
 
 For each tyre model in order (rigid first: the tyre models are warm-started from its
 schedule), :func:`motorider_pin.control.tune.tune_schedule` tunes the rider's loops per
@@ -12,6 +12,11 @@ the turn's linearisation has the forward speed free, held by the speed controlle
 activation lags, tyre states and the muscle groups' torque limits, and writes the schedule
 with its closed-loop spectrum. Each search is warm-started from the rigid-tyre schedule and
 from the file it replaces. One line per finished speed on stderr.
+
+With ``--setpoint-weights-only`` the files' feedback gains are kept and only the loops'
+set-point weights are chosen again (:func:`motorider_pin.control.tune.setpoint_weights`,
+per scheduled speed, about the file's operating points, with this command's cost options):
+the closed-loop spectrum written in the file does not depend on them and stays as it is.
 """
 
 from __future__ import annotations
@@ -23,9 +28,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from motorider_pin.control.gains import default_gains_path
-from motorider_pin.control.tune import tune_schedule
+from motorider_pin.control.tune import point_rolls, setpoint_weights, step_cost, tune_schedule
+from motorider_pin.io import atomic_write
 from motorider_pin.linear import ReducedDynamics
 from motorider_pin.model import build_vehicle
 from motorider_pin.simulate import ControlGains
@@ -64,7 +71,11 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default=None, help="folder (default: the shipped one)")
     ap.add_argument("--note", default=None, help="a note written into the files (tyres)")
+    ap.add_argument("--setpoint-weights-only", action="store_true",
+                    help="keep the files' feedback gains; choose only the set-point weights")
     args = ap.parse_args(argv)
+    if args.setpoint_weights_only:
+        return add_setpoint_weights(args)
     a, b, n = args.speeds.split(":")
     speeds = np.linspace(float(a), float(b), int(n))
     loops = LOOPS[args.rider]
@@ -106,6 +117,55 @@ def main(argv=None) -> int:
               f"{res.max_real_part.max():.4g} 1/s", file=sys.stderr, flush=True)
         if tyre == "rigid":
             warm = [res.gains]
+    return 0
+
+
+def add_setpoint_weights(args) -> int:
+    """Re-choose the set-point weights of the shipped files of ``args.rider``, per scheduled
+    speed, keeping everything else (the spectrum, set by the feedback gains alone)."""
+    opts = {"horizon": args.horizon, "settle": tuple(args.settle) if args.settle else None,
+            "overshoot": args.overshoot}
+    for tyre in args.tyres:
+        veh = build_vehicle("seed-motorcycle", rider=args.rider, tyre=tyre)
+        rd = ReducedDynamics(veh)
+        path = default_gains_path(veh)
+        text = path.read_text(encoding="utf-8")
+        doc = yaml.safe_load(text)
+        gains = ControlGains.from_file(path)
+        ops = doc["operating_points"]
+        loops = tuple(ops.get("loops", LOOPS[args.rider]))
+        turns_to = ops.get("turns_up_to_speed", math.inf)
+        speeds = gains.schedule_speeds
+        per_speed, costs = [], []
+        for V in speeds:
+            at = point_rolls(ops["rolls_rad"], V, turns_to)
+            g = setpoint_weights(rd, gains, V, loops, at, **opts)
+            per_speed.append(g)
+            costs.append(step_cost(rd, g, V, loops, at, **opts))
+            print(f"{args.rider}/{tyre} {V:g} m/s: " + ", ".join(
+                f"{lp}_setpoint_weight {getattr(g, lp + '_setpoint_weight'):.3f}"
+                for lp in loops if lp != "leg") + f"; step cost {costs[-1]:.4g}",
+                file=sys.stderr, flush=True)
+        names = tuple(dict(gains.schedule[1])) + tuple(
+            lp + "_setpoint_weight" for lp in loops
+            if lp != "leg" and lp + "_setpoint_weight" not in dict(gains.schedule[1]))
+        new = ControlGains.scheduled_from(speeds, per_speed, names=names, source=gains.source,
+                                          model=gains.model, rider=gains.rider,
+                                          tyre=gains.tyre)
+        notes = {k: v for k, v in doc.items()
+                 if k not in ("source", "tuned_for", "units", "gains", "schedule")}
+        notes["spectrum"]["cost"] = [float(f"{c:.6g}") for c in costs]
+        head = [ln for ln in text.splitlines() if ln.startswith("# ")
+                and "--setpoint-weights-only" not in ln]
+        head.append(f"# set-point weights: python analysis/tune_shipped.py {args.rider} {tyre} "
+                    f"--setpoint-weights-only --horizon {args.horizon:g}"
+                    + (f" --settle {args.settle[0]:g} {args.settle[1]:g}" if args.settle else "")
+                    + (f" --overshoot {args.overshoot:g}" if args.overshoot else "")
+                    + " (spectrum unchanged; cost: the step cost with them)")
+        out = Path(args.out) / path.name if args.out else path
+        body = "\n".join(head) + "\n" + new.to_yaml(notes)
+        atomic_write(out, lambda f, b=body: f.write(b.encode("utf-8")))
+        print(f"{args.rider}/{tyre}: wrote {out}", file=sys.stderr, flush=True)
     return 0
 
 

@@ -479,6 +479,7 @@ class _Loop:
     kp: float
     ki: float
     kd: float
+    setpoint_weight: float  # b in kp (b r - y) [-]
     channels: tuple[_Channel, ...]
     muscle: bool  # False: the groups' activations are states with zero rate (ideal mode)
     arms: ArmSteering | None = None  # steer demand -> elbow torques by the virtual-work map
@@ -526,7 +527,7 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
             channels = (_Channel(coord, muscle_group(loop.muscle_group, coordinate=coord),
                                  direction),)
         out.append(_Loop(loop.name, coord, *(getattr(gains, g) for g in loop.gain_names),
-                         channels, neural, steer_arms))
+                         loop.setpoint_weight(gains), channels, neural, steer_arms))
     return out
 
 
@@ -567,7 +568,8 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
             setpoint, meas, rate = ref, phi, dphi
         j = signal_names.index(LOOPS[lp.name].signal)
         e = setpoint - meas
-        demand = lp.kp * e + lp.ki * I[j] - lp.kd * rate if maneuver.controlled else 0.0 * e
+        demand = (lp.kp * (lp.setpoint_weight * setpoint - meas) + lp.ki * I[j] - lp.kd * rate
+                  if maneuver.controlled else 0.0 * e)
         dI[j] = e
         sig[f"{lp.name}_demand"] = demand
         if lp.channels[0].group is None:  # an ideal torque (or force) on the coordinate

@@ -88,13 +88,19 @@ __all__ = [
 #: Fields of :class:`ControlGains` that are not gains.
 _GAIN_META = ("source", "model", "rider", "tyre", "schedule")
 
+#: The set-point weights of the loops on the roll reference (:mod:`.control.loops`).
+_SETPOINT_WEIGHTS = tuple(lp.setpoint_weight_name for lp in LOOPS.values()
+                          if lp.setpoint_weight_name)
+
 
 @dataclass(frozen=True)
 class ControlGains:
     """PID gains of the rider's controllers [SI: N m/rad, N m/(rad s), N m s/rad; N/m ...].
 
     Names follow the loops (:data:`motorider_pin.control.loops.LOOPS`): ``steer_*``
-    (Eq. 11), ``lean_*`` (Eq. 12), ``lateral_*`` (Eq. 10), ``leg_*`` (Eq. 9), ``speed_*``
+    (Eq. 11), ``lean_*`` (Eq. 12), ``lateral_*`` (Eq. 10), ``leg_*`` (Eq. 9), each loop on
+    the roll reference with its set-point weight ``<loop>_setpoint_weight`` (``b`` in
+    ``kp (b r - y)``, [-], in [0, 1]; 1 is the paper's law), ``speed_*``
     (the longitudinal speed controller, N m per m/s and per m) with its brake balance
     ``speed_brake_front_share`` (front share of the braking force [-], 0.7: a sports machine's
     front brake does most of the work) and saturations ``speed_drive_torque_max`` (rear-wheel
@@ -137,6 +143,9 @@ class ControlGains:
     leg_kp: float = 0.0
     leg_ki: float = 0.0
     leg_kd: float = 0.0
+    steer_setpoint_weight: float = 1.0
+    lean_setpoint_weight: float = 1.0
+    lateral_setpoint_weight: float = 1.0
     speed_kp: float = 200.0
     speed_ki: float = 50.0
     speed_brake_front_share: float = 0.7
@@ -156,6 +165,10 @@ class ControlGains:
         for name in ("speed_drive_torque_max", "speed_brake_torque_max"):
             if not getattr(self, name) >= 0.0:  # inf allowed: no saturation
                 raise ValueError(f"{name} {getattr(self, name)}: must be >= 0 [N m]")
+        for name in _SETPOINT_WEIGHTS:
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name} {getattr(self, name)}: a set-point weight must lie "
+                                 "in [0, 1]")
         if self.schedule is None:
             return
         try:
@@ -182,6 +195,9 @@ class ControlGains:
                 )
         if len({name for name, _ in table}) != len(table):
             raise ValueError("schedule: a gain is scheduled twice")
+        for name, vals in table:
+            if name in _SETPOINT_WEIGHTS and not all(0.0 <= x <= 1.0 for x in vals):
+                raise ValueError(f"schedule: {name} must lie in [0, 1] (a set-point weight)")
         object.__setattr__(self, "schedule", (speeds, table))
 
     @classmethod
@@ -285,7 +301,8 @@ class ControlGains:
         if any(v is not None for v in meta.values()):
             doc["tuned_for"] = {k: v for k, v in meta.items() if v is not None}
         doc["units"] = ("SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*; speed_kp N m s/m, "
-                        "speed_ki N m/m, speed_*_torque_max N m, speed_brake_front_share 1)")
+                        "speed_ki N m/m, speed_*_torque_max N m, speed_brake_front_share and "
+                        "*_setpoint_weight 1)")
         if schedule is not None:
             speeds, table = self.schedule
             names = {name for name, _ in table}
@@ -726,7 +743,8 @@ def simulate(
 
     # The loop table; the PID's derivative acts on the measurement, as Eq. 11-12 write it.
     loops = {
-        loop.name: (coord, PID(*(getattr(gains, g) for g in loop.gain_names), name=loop.name))
+        loop.name: (coord, PID(*(getattr(gains, g) for g in loop.gain_names), name=loop.name,
+                               setpoint_weight=loop.setpoint_weight(gains)))
         for loop, coord in active_loops(veh.q_names)
     }
     group_of = {k: v.muscle_group for k, v in LOOPS.items() if v.muscle_group}

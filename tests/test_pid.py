@@ -155,3 +155,21 @@ def test_validation():
         PID(1.0).step(PIDState(), 0.0, 0.0, 0.0)
     with pytest.raises(ValueError, match="finite"):
         PID(math.nan)
+
+
+def test_setpoint_weight_enters_the_proportional_term_only():
+    """``u = kp (b r - y) + ki I - kd dy/dt``; the integral still integrates ``r - y``
+    (continuous and sampled forms), and ``b = 1`` is the plain law."""
+    kp, ki, kd, b = 3.0, 2.0, 0.5, 0.25
+    pid = PID(kp, ki, kd, setpoint_weight=b)
+    out = pid.evaluate(0.7, 2.0, 0.5, measurement_rate=0.2)
+    assert out.output == pytest.approx(kp * (b * 2.0 - 0.5) + ki * 0.7 - kd * 0.2, abs=1e-15)
+    assert out.integral_rate == pytest.approx(1.5) and out.error == pytest.approx(1.5)
+    plain = PID(kp, ki, kd).evaluate(0.7, 2.0, 0.5, measurement_rate=0.2)
+    assert plain.output == pytest.approx(kp * 1.5 + ki * 0.7 - kd * 0.2, abs=1e-15)
+    first, state = pid.step(PIDState(), 2.0, 0.5, 0.1)
+    assert first.proportional == pytest.approx(kp * (b * 2.0 - 0.5)) and state.integral == 0.0
+    second, state = pid.step(state, 2.0, 0.5, 0.1)
+    assert state.integral == pytest.approx(0.15)
+    with pytest.raises(ValueError, match="setpoint_weight"):
+        PID(1.0, setpoint_weight=math.nan)

@@ -10,6 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import yaml
+from scipy.linalg import expm
 
 from motorider_pin.cli import main
 from motorider_pin.control.gains import default_gains_path, shipped_gains_dir
@@ -94,12 +95,20 @@ def test_schedule_round_trips_through_its_file(tmp_path):
         ({"speeds": [10, 20], "steer_kq": [1.0, 2.0]}, "unknown gain 'steer_kq'"),
         ({"speeds": [10, 20], "steer_kp": "fast"}, "list of numbers"),
         ({"steer_kp": [1.0, 2.0]}, "'speeds'"),
+        ({"speeds": [10, 20], "lean_setpoint_weight": [0.5, 1.5]}, r"must lie in \[0, 1\]"),
     ],
 )
 def test_bad_schedule_is_refused(tmp_path, schedule, pattern):
     path = tmp_path / "g.yaml"
     path.write_text(yaml.safe_dump({"gains": {"speed_kp": 200.0}, "schedule": schedule}))
     with pytest.raises(ValueError, match=pattern):
+        ControlGains.from_file(path)
+
+
+def test_setpoint_weight_out_of_range_is_refused(tmp_path):
+    path = tmp_path / "g.yaml"
+    path.write_text(yaml.safe_dump({"gains": {"steer_setpoint_weight": -0.1}}))
+    with pytest.raises(ValueError, match="steer_setpoint_weight -0.1: a set-point weight"):
         ControlGains.from_file(path)
 
 
@@ -290,3 +299,40 @@ def test_settle_and_overshoot_terms(models):
     assert _point_cost(*args, overshoot=1e-9) > base  # the rigid-rolling step overshoots
     assert point_rolls((0.0, 0.7), 20.0, 30.0) == (0.0, 0.7)
     assert point_rolls((0.0, 0.7), 40.0, 30.0) == (0.0,)
+
+
+def test_setpoint_weight_shapes_the_reference_answer_only(models):
+    """``b`` in ``kp (b r - y)``: the closed-loop eigenvalues do not move with it; the
+    tune's linear closed loop driven by the corner's smooth roll reference predicts the
+    compiled simulation (ideal torques, a 0.5 deg corner: nonlinear terms of second order;
+    the reference held at its midpoint value over each 10 ms step) for ``b = 1`` and
+    ``b = 0.3`` alike, and the two answers differ."""
+    rd = models("rigid", "rigid")
+    _, _, g, _ = _shipped("rigid", "rigid")
+    V, target = 20.0, math.radians(0.5)
+    m = MANEUVERS["corner"](target)
+    rolls = {}
+    for b in (1.0, 0.3):
+        gb = replace(g.at(V), steer_setpoint_weight=b)
+        A, B_r, C, _ = closed_loop(rd, V, gb, ("steer",), activation=False)
+        rolls[b] = A, B_r, C
+        run = simulate(rd, m, V, 4.0, gains=gb, neural=False)
+        assert run.completed, run.status
+        # The linear answer to r(t) = m's reference, by the same exact discretisation on
+        # the run's output grid (the reference held over each 10 ms step, midpoint value).
+        t = run.t
+        dt = t[1] - t[0]
+        n = A.shape[0]
+        M = np.zeros((n + 1, n + 1))
+        M[:n, :n], M[:n, n] = A * dt, B_r * dt
+        E = expm(M)
+        x, lin = np.zeros(n), [0.0]
+        for k in range(len(t) - 1):
+            x = E[:n, :n] @ x + E[:n, n] * m.roll_reference(t[k] + 0.5 * dt)[0]
+            lin.append(C @ x)
+        roll = run.q[:, rd.vehicle.index("roll")]
+        assert np.abs(roll - np.array(lin)).max() < 5e-5 * target, b  # 8e-6, 2e-6 measured
+        rolls[b] = rolls[b] + (roll,)
+    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(rolls[1.0][0])),
+                               np.sort_complex(np.linalg.eigvals(rolls[0.3][0])), rtol=1e-12)
+    assert np.abs(rolls[1.0][3] - rolls[0.3][3]).max() > 0.05 * target

@@ -56,6 +56,14 @@ check each against the printed equation, ``tests/paper_controllers.py``):
   a roll to the right gives a positive torque, steering into the fall. This project's model
   steers positive to the *left* (README, "Sign conventions"): the steer loop's gains are
   the printed ones negated. Gains are found by :mod:`.tune` in this package's signs.
+* **Set-point weight** (an extension, not in the paper): the proportional term of each loop
+  on the roll reference is ``kp (b r - y)`` with ``b = <loop>_setpoint_weight`` [-]
+  (default 1, the printed law). The feedback path, and so the closed loop's eigenvalues,
+  do not depend on ``b``; it shapes only the answer to the reference. Measured on the seed
+  motorcycle with linear tyres (the shipped gains at 20 m/s, a roll step in the exact
+  linearisation): overshoot 42 % with ``b = 1``, 16 % with 0.5 (rigid rider); 32 % and
+  2 % (biomechanical rider). :func:`~motorider_pin.control.tune.setpoint_weights` chooses
+  ``b`` after the feedback gains, on the same cost.
 * SI units throughout: angles in rad, rates in rad/s, torques in N m, forces in N; e.g.
   ``K_strp`` in N m/rad, ``K_strI`` in N m/(rad s), ``K_strD`` in N m s/rad.
 """
@@ -99,6 +107,17 @@ class Loop:
     def gain_names(self) -> tuple[str, str, str]:
         """``(<name>_kp, <name>_ki, <name>_kd)``."""
         return (f"{self.name}_kp", f"{self.name}_ki", f"{self.name}_kd")
+
+    @property
+    def setpoint_weight_name(self) -> str | None:
+        """``<name>_setpoint_weight``, the loop's set-point weight ``b`` [-] (module
+        docstring), for the loops on the roll reference; None for the leg loop, whose set
+        point is 0."""
+        return None if self.signal == "pelvis" else f"{self.name}_setpoint_weight"
+
+    def setpoint_weight(self, gains) -> float:
+        """The loop's ``b`` [-] in ``gains`` (a ``ControlGains``); 1 for the leg loop."""
+        return getattr(gains, self.setpoint_weight_name) if self.setpoint_weight_name else 1.0
 
 
 #: The loops, in evaluation order.

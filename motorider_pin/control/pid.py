@@ -73,7 +73,8 @@ class PIDOutput:
 
 @dataclass(frozen=True)
 class PID:
-    """A PID law ``u = kp e + ki I + D``, ``e = setpoint - measurement``, ``I = int e dt``.
+    """A PID law ``u = kp (b r - y) + ki I + D``, ``r`` the set point, ``y`` the
+    measurement, ``e = r - y``, ``I = int e dt``.
 
     Attributes
     ----------
@@ -82,6 +83,13 @@ class PID:
         gains are allowed (the paper's Eq. 11-12 use them).
     derivative_on : {"measurement", "error"}
         ``D = -kd dy/dt`` (no kick on set-point steps) or ``D = kd de/dt``.
+    setpoint_weight : float
+        ``b`` [-], the set point's weight in the proportional term (a two-degree-of-freedom
+        PID, Astrom & Hagglund 2006, "PID Controllers", section 3.4): 1 is the plain law
+        ``kp e``; below 1 the loop answers a reference change less abruptly (less
+        overshoot), while the closed loop's eigenvalues, set by the feedback path alone,
+        and the integral of the error, which drives the output to the set point, are
+        unchanged.
     output_min, output_max : float
         Output saturation (default unbounded).
     name : str
@@ -101,6 +109,7 @@ class PID:
     output_min: float = -math.inf
     output_max: float = math.inf
     name: str = ""
+    setpoint_weight: float = 1.0
 
     def __post_init__(self) -> None:
         if self.derivative_on not in ("measurement", "error"):
@@ -108,12 +117,13 @@ class PID:
                              f"not '{self.derivative_on}'")
         if not self.output_min < self.output_max:
             raise ValueError("PID output_min must be < output_max")
-        for gain in ("kp", "ki", "kd"):
+        for gain in ("kp", "ki", "kd", "setpoint_weight"):
             if not math.isfinite(getattr(self, gain)):
                 raise ValueError(f"PID {gain} must be finite")
 
-    def _combine(self, integral: float, error: float, derivative: float) -> PIDOutput:
-        p, i = self.kp * error, self.ki * integral
+    def _combine(self, integral: float, error: float, derivative: float,
+                 proportional_error: float) -> PIDOutput:
+        p, i = self.kp * proportional_error, self.ki * integral
         raw = p + i + derivative
         out = min(max(raw, self.output_min), self.output_max)
         pushing = self.ki * error
@@ -144,7 +154,7 @@ class PID:
             d = -self.kd * measurement_rate
         else:
             d = self.kd * (setpoint_rate - measurement_rate)
-        return self._combine(integral, error, d)
+        return self._combine(integral, error, d, self.setpoint_weight * setpoint - measurement)
 
     def derivative(
         self,
@@ -184,15 +194,16 @@ class PID:
         if not dt > 0:
             raise ValueError(f"PID step needs dt > 0, got {dt}")
         error = setpoint - measurement
+        p_error = self.setpoint_weight * setpoint - measurement
         if state.previous_error is None or state.previous_measurement is None:
-            out = self._combine(state.integral, error, 0.0)
+            out = self._combine(state.integral, error, 0.0, p_error)
             return out, PIDState(state.integral, error, measurement)
         if self.derivative_on == "measurement":
             d = -self.kd * (measurement - state.previous_measurement) / dt
         else:
             d = self.kd * (error - state.previous_error) / dt
         candidate = state.integral + 0.5 * (error + state.previous_error) * dt
-        out = self._combine(candidate, error, d)
+        out = self._combine(candidate, error, d, p_error)
         integral = candidate
         if out.integral_rate == 0.0 and error != 0.0:
             # clamped: integrate only up to where the output meets the limit, never beyond
@@ -200,7 +211,7 @@ class PID:
             edge = (bound - out.proportional - d) / self.ki
             lo, hi = sorted((state.integral, candidate))
             integral = min(max(edge, lo), hi)
-            out = self._combine(integral, error, d)
+            out = self._combine(integral, error, d, p_error)
             out = PIDOutput(out.output, out.unsaturated, out.proportional, out.integral_term,
                             out.derivative_term, 0.0, error)
         return out, PIDState(integral, error, measurement)

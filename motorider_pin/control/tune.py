@@ -50,7 +50,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.optimize import differential_evolution
+from scipy.optimize import differential_evolution, minimize
 from scipy.stats import qmc
 from tqdm import tqdm
 
@@ -70,7 +70,9 @@ __all__ = [
     "loop_capacity",
     "operating_point",
     "point_rolls",
+    "setpoint_weights",
     "spectrum",
+    "step_cost",
     "tune",
     "tune_schedule",
 ]
@@ -296,19 +298,20 @@ def closed_loop(
         K = -kp * y - kd * dy
         j = n + signals.index(SIGNAL[loop])
         K[j] = ki
+        kr = kp * LOOPS[loop].setpoint_weight(gains) * ref  # u = kp (b r - y) + ...
         if loop in lagged:  # dT/dt = (u - T) / tau; the plant gets T
             li = n + m + lagged.index(loop)
             A_cl[li, :] += K / tau
             A_cl[li, li] -= 1.0 / tau
-            B_r[li] += kp * ref / tau
+            B_r[li] += kr / tau
             A_cl[:, li] += b
         else:
             A_cl += np.outer(b, K)
-            B_r += b * kp * ref
+            B_r += b * kr
         if not A_cl[j].any():  # the integral's own row, once per signal
             A_cl[j, :] -= y
             B_r[j] += ref
-        K_u.append((K, kp * ref))
+        K_u.append((K, kr))
     return A_cl, B_r, C_phi, K_u
 
 
@@ -350,6 +353,13 @@ def _point_cost(rd, gains, V, roll, loops, target, horizon, effort, margin, thro
     worst = max(worst, float(np.linalg.eigvals(A_cl).real.max()))
     if worst > -margin:
         return 1e3 * (1.0 + worst + margin)
+    return _response_cost(A_cl, B_r, C_phi, K_u, target, horizon, effort, limits, limit_weight,
+                          dt, settle, overshoot)
+
+
+def _response_cost(A_cl, B_r, C_phi, K_u, target, horizon, effort, limits, limit_weight,
+                   dt=0.01, settle=None, overshoot=None) -> float:
+    """The step-response part of the cost (module docstring), of a stable closed loop."""
     # Exact discretisation of the step response (zero-order hold on the reference).
     nx = A_cl.shape[0]
     M = np.zeros((nx + 1, nx + 1))
@@ -379,6 +389,65 @@ def _point_cost(rd, gains, V, roll, loops, target, horizon, effort, margin, thro
         over = float(np.max((X @ C_phi) / target)) - 1.0
         J += limit_weight * max(over / overshoot - 1.0, 0.0) ** 2
     return J
+
+
+def step_cost(rd: ReducedDynamics, gains: ControlGains, speed: float, loops: Sequence[str],
+              rolls: Sequence[float] = (0.0,), *, target: float = 0.2, horizon: float = 4.0,
+              effort: float = 1e-5, through_body: bool = True, limit_weight: float = 10.0,
+              settle: tuple[float, float] | None = None, overshoot: float | None = None,
+              **_ignored) -> float:
+    """The step-response part of the module's cost, the mean over the operating points
+    ``rolls`` at ``speed`` [m/s] with the slow activation lag, of a closed loop that is
+    stable there (the search's cost is this plus its stability penalties)."""
+    gains = gains.at(speed)
+    limits = _limits(rd, _loops(rd, tuple(loops)))
+    tau = activation_lags()[1]
+    return float(np.mean([
+        _response_cost(*closed_loop(rd, speed, gains, tuple(loops), through_body, tau, r),
+                       target, horizon, effort, limits, limit_weight, settle=settle,
+                       overshoot=overshoot)
+        for r in rolls]))
+
+
+def setpoint_weights(rd: ReducedDynamics, gains: ControlGains, speeds: float | Sequence[float],
+                     loops: Sequence[str], rolls: Sequence[float] = (0.0,), *,
+                     target: float = 0.2, horizon: float = 4.0, effort: float = 1e-5,
+                     through_body: bool = True, limit_weight: float = 10.0,
+                     settle: tuple[float, float] | None = None,
+                     overshoot: float | None = None, **_ignored) -> ControlGains:
+    """``gains`` with the set-point weights ``b`` [-] of the loops on the roll reference
+    (:attr:`~motorider_pin.control.loops.Loop.setpoint_weight_name`) chosen in [0, 1] to
+    minimise the mean step-response cost over the operating points ``rolls`` at ``speeds``
+    [m/s] (the module's cost, slow activation lag), the feedback gains kept. A schedule
+    is evaluated at the first speed (a one-speed search per scheduled speed is
+    :func:`tune_schedule`'s).
+
+    ``b`` weights the reference in the proportional term only, so the closed-loop
+    eigenvalues are those of the feedback gains whatever ``b`` is: the search is a small
+    bounded one (Powell) after the gain search, not part of it. A closed loop that is not
+    stable is returned as it is.
+    """
+    speeds = [float(v) for v in np.atleast_1d(speeds)]
+    gains = gains.at(speeds[0])
+    active = [lp for lp, _ in _loops(rd, tuple(loops))]
+    names = [LOOPS[lp].setpoint_weight_name for lp in active if LOOPS[lp].setpoint_weight_name]
+    if not names or any(spectrum(rd, V, gains, tuple(loops), rolls, through_body) >= 0.0
+                        for V in speeds):
+        return gains
+    opts = {"target": target, "horizon": horizon, "effort": effort,
+            "through_body": through_body, "limit_weight": limit_weight, "settle": settle,
+            "overshoot": overshoot}
+
+    def cost(b) -> float:
+        g = replace(gains, **dict(zip(names, np.clip(b, 0.0, 1.0), strict=True)))
+        return float(np.mean([step_cost(rd, g, V, loops, rolls, **opts) for V in speeds]))
+
+    x0 = np.array([getattr(gains, n) for n in names])
+    res = minimize(cost, x0, method="Powell", bounds=[(0.0, 1.0)] * len(names),
+                   options={"xtol": 1e-3, "ftol": 1e-6})
+    best = res.x if res.fun < cost(x0) else x0
+    return replace(gains, **{n: float(v) for n, v in zip(names, np.clip(best, 0, 1),
+                                                           strict=True)})
 
 
 def _closed_loops(rd, active: list[str], base: ControlGains) -> list[tuple[str, str]]:
@@ -509,9 +578,7 @@ def _tune_core(rd, speeds, active, names, bounds, limits, base, seed, maxiter, p
             schedule=None,
         )
 
-    def objective(x):
-        count[0] += 1
-        g = make(x)
+    def cost_of(g: ControlGains) -> float:
         cost = sum(
             _point_cost(rd, g, V, r, tuple(active), target, horizon, effort, margin,
                         through_body, limits, limit_weight, settle=settle,
@@ -527,10 +594,18 @@ def _tune_core(rd, speeds, active, names, bounds, limits, base, seed, maxiter, p
                 cost += 1e3 * (1.0 + worst + margin)
         return cost
 
+    def objective(x):
+        count[0] += 1
+        return cost_of(make(x))
+
     warm_x = [np.array([getattr(w.at(float(speeds[0])), g) for g in names]) for w in warm]
     res = _search(rd, names, bounds, make, objective, seed, maxiter, popsize, warm_x, bar,
                   label)
-    return make(res.x), float(res.fun)
+    # The set-point weights after the gains: they leave the spectrum as it is.
+    best = setpoint_weights(rd, make(res.x), speeds, active, rolls, target=target,
+                            horizon=horizon, effort=effort, through_body=through_body,
+                            limit_weight=limit_weight, settle=settle, overshoot=overshoot)
+    return best, cost_of(best)
 
 
 @dataclass(frozen=True)
@@ -692,9 +767,12 @@ def tune_schedule(
             progress(f"tune {V:g} m/s: cost {c:.4g}, max real part {w:.4g} 1/s, "
                      f"{secs[-1]:.1f} s")
     bar.close()
-    sched_names = tuple(names) + tuple(
+    weights = tuple(LOOPS[lp].setpoint_weight_name for lp in cl_loops
+                    if LOOPS[lp].setpoint_weight_name)
+    sched_names = tuple(names) + weights + tuple(
         g for g in ControlGains.gain_names()
-        if base.scheduled and g not in names and g in dict(base.schedule[1])
+        if base.scheduled and g not in names and g not in weights
+        and g in dict(base.schedule[1])
     )
     veh = rd.vehicle
     gains = ControlGains.scheduled_from(
