@@ -29,6 +29,22 @@ acting on one named rider coordinate, the three actions of the seed paper (secti
     relative to the pelvis by ``-phi`` about the pelvis' antero-posterior axis: it abducts
     the right hip and adducts the left.
 
+``leg`` -- the legs on the pelvis' lateral slide (``pelvis_y`` [m], positive to the left)
+    Gluteus maximus (three parts) and minimus (parts 2-3), piriformis, gemelli, pectineus,
+    iliacus and psoas of both hips, Gait2392 / Delp et al. (1990): the hip muscles with a
+    moment arm about the slide, disjoint from ``rider_lateral``'s. The feet are on the pegs
+    and the knees against the tank (the assumption of ``rider_lateral``, not modelled as
+    closures), so the knees stay where they are on the motorcycle: sliding the pelvis by
+    ``y`` moves each knee by ``-y`` relative to the pelvis, which rotates each femur about
+    its hip centre by ``y / |d|`` (``d`` hip-to-knee, ``|d|`` = 0.414 m) about the axis
+    ``d x lateral`` -- it abducts the hip on the side the pelvis moves away from and adducts
+    the other (to first order in ``y``; the knee's O(y^2) drift along the thigh neglected).
+    The knee flexion does not change to first order (the thigh's motion is normal to the
+    leg's sagittal plane), so the knee-crossing muscles' knee parts are not involved; the
+    biarticular ones (hamstrings, rectus femoris, gracilis, sartorius, tensor fasciae latae)
+    would change length through the pelvis-to-tibia span and are left out (their path
+    would need the shank, fixed to the motorcycle, as a third body).
+
 Path geometry and all muscle properties (``max_isometric_force`` [N],
 ``optimal_fiber_length`` [m], ``tendon_slack_length`` [m], ``pennation_angle_at_optimal``
 [rad]) are copied from the OpenSim model files named in each muscle's ``source``
@@ -47,6 +63,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from .muscles import MuscleActuator, MuscleParameters, Thelen2003Curves
 from .paths import JointCrossingPath, Vector, WrapCylinder, rotate, rotation_matrix
@@ -57,6 +74,7 @@ __all__ = [
     "MuscleGroup",
     "elbow_group",
     "hip_lateral_group",
+    "leg_group",
     "muscle_group",
     "steer_group",
     "trunk_lean_group",
@@ -73,6 +91,10 @@ POSTURE: dict[str, tuple[float, str]] = {
     "hip_flexion": (math.radians(70.0),
                     "rad; thighs 20 deg below horizontal with the pelvis upright (the "
                     "seed-motorcycle set's thigh_angle assumption)"),
+    "knee_flexion": (math.radians(90.0),
+                     "rad; thighs 20 deg below horizontal and shanks 20 deg back from vertical "
+                     "(the seed-motorcycle set's thigh_angle and shank_angle assumptions), "
+                     "feet on the pegs, knees against the tank"),
     "lumbar_flexion": (math.radians(15.0),
                        "rad; the trunk pitched forward by the seed's Table 2 theta_r = 15 deg, "
                        "taken at the lumbar joint"),
@@ -98,6 +120,13 @@ class _Muscle:
     proximal: tuple[Vector, ...]  # parent-side path points, in path order (parent frame)
     insertion: Vector  # first child-side point (child frame)
     wrap: bool = False  # over the Arm26 TRI cylinder
+    distal: tuple[Vector, ...] = ()  # further child-side points (child frame)
+
+    def fixed_length(self) -> float:
+        """Length of the path within the parent and within the child body [m]."""
+        pts = (self.proximal, (self.insertion, *self.distal))
+        return float(sum(np.linalg.norm(np.subtract(b, a))
+                         for seg in pts for a, b in itertools.pairwise(seg)))
 
 
 # --- Gait2392 (right side; pelvis frame: x anterior, y superior, z right) --------------
@@ -122,6 +151,44 @@ _HIP_ADDUCTORS = (
     _Muscle("add_mag3", 488.0, 0.131, 0.249, 0.08726646,
             ((-0.11108, -0.11413, 0.04882),), (0.007, -0.3837, -0.0266)),
 )
+# The hip muscles of the ``leg`` group (right side). Gait2392 has no wrap objects for them;
+# iliacus and psoas's pelvis point P3 is conditional (hip_flexion in [-1.5708, 0.7854] rad)
+# and inactive at the seated flexion, so their crossing segment runs from P2 to P4.
+_HIP_SLIDE = (
+    _Muscle("glut_max1", 573.0, 0.142, 0.125, 0.08726646,
+            ((-0.1195, 0.0612, 0.07), (-0.1291, 0.0012, 0.0886)), (-0.0457, -0.0248, 0.0392),
+            distal=((-0.0277, -0.0566, 0.047),)),
+    _Muscle("glut_max2", 819.0, 0.147, 0.127, 0.0,
+            ((-0.1349, 0.0176, 0.0563), (-0.1376, -0.052, 0.0914)), (-0.0426, -0.053, 0.0293),
+            distal=((-0.0156, -0.1016, 0.0419),)),
+    _Muscle("glut_max3", 552.0, 0.144, 0.145, 0.08726646,
+            ((-0.1556, -0.0314, 0.0058), (-0.1529, -0.1052, 0.0403)),
+            (-0.0299, -0.1041, 0.0135), distal=((-0.006, -0.1419, 0.0411),)),
+    _Muscle("glut_min2", 285.0, 0.056, 0.026, 0.0,
+            ((-0.0633, -0.0065, 0.0991),), (-0.0096, -0.0104, 0.056)),
+    _Muscle("glut_min3", 323.0, 0.038, 0.051, 0.01745329,
+            ((-0.0834, -0.0063, 0.0856),), (-0.0135, -0.0083, 0.055)),
+    _Muscle("peri", 444.0, 0.026, 0.115, 0.17453293,
+            ((-0.1396, 0.0003, 0.0235), (-0.1193, -0.0276, 0.0657)), (-0.0148, -0.0036, 0.0437)),
+    _Muscle("gem", 164.0, 0.024, 0.039, 0.0,
+            ((-0.1133, -0.082, 0.0714),), (-0.0142, -0.0033, 0.0443)),
+    _Muscle("pect", 266.0, 0.1, 0.033, 0.0,
+            ((-0.0431, -0.0768, 0.0451),), (-0.0122, -0.0822, 0.0253)),
+    _Muscle("iliacus", 1073.0, 0.1, 0.1, 0.12217305,
+            ((-0.0674, 0.0365, 0.0854), (-0.0258, -0.055, 0.0811)), (0.0017, -0.0543, 0.0057),
+            distal=((-0.0193, -0.0621, 0.0129),)),
+    _Muscle("psoas", 1113.0, 0.1, 0.16, 0.13962634,
+            ((-0.0647, 0.0887, 0.0289), (-0.0238, -0.057, 0.0759)), (0.0016, -0.0507, 0.0038),
+            distal=((-0.0188, -0.0597, 0.0104),)),
+)
+# knee_r's translation splines (SimmSpline, natural cubic): the knee centre in the femur
+# frame as a function of knee_angle_r [rad] (negative = flexion).
+_KNEE_SPLINE_X = ((-2.0944, -1.74533, -1.39626, -1.0472, -0.698132, -0.349066, -0.174533,
+                   0.197344, 0.337395, 0.490178, 1.52146, 2.0944),
+                  (-0.0032, 0.00179, 0.00411, 0.0041, 0.00212, -0.001, -0.0031, -0.005227,
+                   -0.005435, -0.005574, -0.005435, -0.00525))
+_KNEE_SPLINE_Y = ((-2.0944, -1.22173, -0.523599, -0.349066, -0.174533, 0.159149, 2.0944),
+                  (-0.4226, -0.4082, -0.399, -0.3976, -0.3966, -0.395264, -0.396))
 _BACK_CENTER: Vector = (-0.1007, 0.0815, 0.0)  # back joint location_in_parent (pelvis)
 _TRUNK = (
     _Muscle("ercspn", 2500.0, 0.12, 0.03, 0.0, ((-0.14, 0.0439, 0.0436),), (-0.055, 0.11, 0.0241)),
@@ -254,6 +321,69 @@ def hip_lateral_group(
         (GAIT2392,),
         (f"hip flexion fixed at {hip_flexion:.4f} rad (seated posture)",
          "straight-line paths of Gait2392 (it has no wrap objects for these muscles)",
+         "left side mirrored from the right (z -> -z)"),
+    )
+
+
+def leg_group(
+    hip_flexion: float = POSTURE["hip_flexion"][0],
+    knee_flexion: float = POSTURE["knee_flexion"][0],
+    coordinate: str = "pelvis_y",
+    curves: Thelen2003Curves | None = None,
+) -> MuscleGroup:
+    """Hip muscles of both legs acting on the pelvis' lateral slide ``coordinate``.
+
+    The knees stay on the motorcycle (feet on the pegs, knees against the tank), so a slide
+    ``y`` [m] of the pelvis to the left moves each knee by ``y`` to the right relative to the
+    pelvis: each femur turns about its hip centre by ``theta = y / |d|`` about
+    ``d x z`` (Gait2392 pelvis frame, ``z`` to the right; ``d`` the hip-to-knee vector at
+    the posture, normal to ``z``). The moment arms ``r = -dl_MT/dy`` are in m/m and the
+    generalised force ``sum r_i F_T,i`` in N.
+
+    Parameters
+    ----------
+    hip_flexion : float
+        Fixed hip flexion of the seated rider [rad] (Gait2392 ``hip_flexion``).
+    knee_flexion : float
+        Knee flexion [rad] (Gait2392 ``knee_angle = -knee_flexion``): places the knee
+        centre on the femur (``knee_r``'s translation splines) and so sets ``d``.
+    coordinate : str
+        Name of the rider coordinate: the pelvis' slide on the seat [m], positive to the
+        left (REP-103 y).
+    curves : Thelen2003Curves, optional
+        Muscle curves (default :class:`Thelen2003Curves`).
+    """
+    curves = curves or Thelen2003Curves()
+    knee = (float(CubicSpline(*_KNEE_SPLINE_X, bc_type="natural")(-knee_flexion)),
+            float(CubicSpline(*_KNEE_SPLINE_Y, bc_type="natural")(-knee_flexion)), 0.0)
+    d = rotate((0.0, 0.0, 1.0), hip_flexion, knee)  # hip to knee, pelvis frame (d_z = 0)
+    axis = tuple(np.cross(d, (0.0, 0.0, 1.0)) / np.linalg.norm(d))  # knee moves along +z
+    gain = 1.0 / float(np.linalg.norm(d))  # rad per m
+    actuators = []
+    for side, mirror in (("r", False), ("l", True)):
+        center = _mirror(_HIP_CENTER) if mirror else _HIP_CENTER
+        for m in _HIP_SLIDE:
+            origin = _mirror(m.proximal[-1]) if mirror else m.proximal[-1]
+            insertion = _mirror(m.insertion) if mirror else m.insertion
+            posed = tuple(rotate((0.0, 0.0, 1.0), hip_flexion, insertion))
+            path = JointCrossingPath(origin, posed, center, axis, gain=gain,
+                                     fixed_length=m.fixed_length())
+            actuators.append(MuscleActuator(_params(m, f"{m.name}_{side}", GAIT2392), path,
+                                            curves))
+    return MuscleGroup(
+        "leg", coordinate, tuple(actuators),
+        "gluteus maximus (1-3) and minimus (2-3), piriformis, gemelli, pectineus, iliacus "
+        "and psoas of both hips; the pelvis slide y with the knees held on the motorcycle "
+        f"turns each femur by y/|d| (|d| = {1.0 / gain:.4f} m) about d x lateral",
+        (GAIT2392,),
+        (f"hip flexion {hip_flexion:.4f} rad and knee flexion {knee_flexion:.4f} rad fixed "
+         "(seated posture, feet on the pegs, knees against the tank)",
+         "first order in y: the knee's O(y^2) drift along the thigh neglected, knee flexion "
+         "unchanged",
+         "biarticular knee muscles (hamstrings, rectus femoris, gracilis, sartorius, tensor "
+         "fasciae latae) left out; gluteus minimus 1 and quadratus femoris left out (moment "
+         "arm below 6 mm/m at the posture)",
+         "iliacus and psoas without their conditional path point (inactive at this flexion)",
          "left side mirrored from the right (z -> -z)"),
     )
 
@@ -413,6 +543,7 @@ def elbow_group(
 #: Registry of the groups acting on one coordinate with both sides: name -> builder (keyword
 #: arguments: the posture and coordinate). One arm's :func:`elbow_group` is built directly.
 MUSCLE_GROUPS: dict[str, Callable[..., MuscleGroup]] = {
+    "leg": leg_group,
     "rider_lateral": hip_lateral_group,
     "rider_lean": trunk_lean_group,
     "steer": steer_group,
@@ -420,7 +551,7 @@ MUSCLE_GROUPS: dict[str, Callable[..., MuscleGroup]] = {
 
 
 def muscle_group(name: str, **posture: float | str) -> MuscleGroup:
-    """The muscle group ``name`` (``rider_lateral``, ``rider_lean``, ``steer``).
+    """The muscle group ``name`` (``leg``, ``rider_lateral``, ``rider_lean``, ``steer``).
 
     Keyword arguments go to the group's builder (posture angles, ``coordinate``); unknown
     ones raise ``TypeError``.
