@@ -12,12 +12,14 @@ loop         equation  coordinate                       error       muscle group
                                                                     (:mod:`.arms`)
 ``lean``     Eq. 12    ``rider_lean`` / ``waist_lean``  roll        ``rider_lean``
 ``lateral``  Eq. 10    ``lower_body_roll``              rider roll  ``rider_lateral``
-``leg``      Eq. 9     ``pelvis_y``                     pelvis      none (ideal force)
+``leg``      Eq. 9     ``pelvis_y``                     pelvis      ``leg`` (hip muscles)
 ===========  ========  ===============================  ==========  =======================
 
-The leg force stays an ideal force between seat and pelvis: the rider's feet are not
-closed on the foot-pegs in this model, so hip and knee muscles could not push against the
-machine.
+The leg force [N] on the pelvis' slide is produced by the hip muscles of the ``leg`` group
+(:func:`~motorider_pin.rider.groups.leg_group`): the knees are taken as held on the
+motorcycle (feet on the pegs, knees against the tank; assumed, not modelled as closures),
+so the slide turns the femurs about the hips and the muscles' forces act on ``pelvis_y``
+with moment arms in m/m, reacting on the seat.
 
 Errors (``e = set point - measurement``, this package's signs: roll positive right):
 ``roll`` is ``phi_ref - phi``; ``rider roll`` is ``phi_ref - (phi + lower_body_roll)``;
@@ -111,7 +113,7 @@ LOOPS: dict[str, Loop] = {
              ((-2000.0, 2000.0), (-2000.0, 2000.0), (-500.0, 500.0))),
         Loop("lateral", "Eq. 10", ("lower_body_roll",), "rider_roll", "rider_lateral",
              ((-2000.0, 2000.0), (-2000.0, 2000.0), (-500.0, 500.0))),
-        Loop("leg", "Eq. 9", ("pelvis_y",), "pelvis", None,
+        Loop("leg", "Eq. 9", ("pelvis_y",), "pelvis", "leg",
              ((-2e4, 2e4), (-2e4, 2e4), (-2e3, 2e3))),
     )
 }
