@@ -3,7 +3,7 @@
     python analysis/tune_shipped.py RIDER [TYRE ...] [--speeds 10:80:8] [--maxiter N]
         [--popsize N] [--roll DEG] [--margin RATE]
         [--horizon S] [--settle S FRACTION] [--overshoot FRACTION] [--turn-up-to SPEED]
-        [--out DIR]
+        [--loops LOOP[,LOOP...]] [--out DIR]
 
 For each tyre model in order (rigid first: the tyre models are warm-started from its
 schedule), :func:`motorider_pin.control.tune.tune_schedule` tunes the rider's loops per
@@ -12,6 +12,10 @@ the turn's linearisation has the forward speed free, held by the speed controlle
 activation lags, tyre states and the muscle groups' torque limits, and writes the schedule
 with its closed-loop spectrum. Each search is warm-started from the rigid-tyre schedule and
 from the file it replaces. One line per finished speed on stderr.
+
+``--loops`` re-tunes only those loops (e.g. ``leg``) about the file's own operating points,
+keeping the file's other gains (its schedule) as they are; the header then names the
+command that made those.
 """
 
 from __future__ import annotations
@@ -64,15 +68,21 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--out", default=None, help="folder (default: the shipped one)")
     ap.add_argument("--note", default=None, help="a note written into the files (tyres)")
+    ap.add_argument("--loops", default=None,
+                    help="re-tune only these loops (comma-separated), the file's other gains "
+                         "kept")
     args = ap.parse_args(argv)
     a, b, n = args.speeds.split(":")
     speeds = np.linspace(float(a), float(b), int(n))
-    loops = LOOPS[args.rider]
+    loops = tuple(args.loops.split(",")) if args.loops else LOOPS[args.rider]
     warm: list[ControlGains] = []
     for tyre in args.tyres:
         veh = build_vehicle("seed-motorcycle", rider=args.rider, tyre=tyre)
         rd = ReducedDynamics(veh)
         path = default_gains_path(veh)
+        if args.loops:  # the file's other gains kept: its schedule is the base
+            retune(args, rd, path, loops, speeds)
+            continue
         rigid_path = default_gains_path(build_vehicle("seed-motorcycle", rider=args.rider))
         base = ControlGains.from_file(rigid_path) if rigid_path.is_file() else ControlGains()
         base = ControlGains(**{g: getattr(base.at(speeds[0]), g)
@@ -107,6 +117,38 @@ def main(argv=None) -> int:
         if tyre == "rigid":
             warm = [res.gains]
     return 0
+
+
+def retune(args, rd, path: Path, loops: tuple[str, ...], speeds: np.ndarray) -> None:
+    """Re-tune ``loops`` of the shipped file ``path`` about its own operating points, its
+    other gains kept, and write it back with the new spectrum."""
+    import yaml
+
+    old = ControlGains.from_file(path)
+    text = path.read_text(encoding="utf-8")
+    doc = yaml.safe_load(text)
+    made = text.splitlines()[0].lstrip("# ")
+    points = doc.get("operating_points", {})
+    t0 = time.perf_counter()
+    res = tune_schedule(rd, speeds, loops=loops, seed=args.seed, maxiter=args.maxiter,
+                        popsize=args.popsize, rolls=tuple(points.get("rolls_rad", (0.0,))),
+                        base=old, warm=[old], margin=args.margin, horizon=args.horizon,
+                        turn_up_to=points.get("turns_up_to_speed", math.inf),
+                        progress=lambda s: print(f"{path.name}: {s}", file=sys.stderr,
+                                                 flush=True))
+    command = (f"python analysis/tune_shipped.py {args.rider} {rd.vehicle.tyre} --loops "
+               f"{','.join(loops)} --speeds {args.speeds} --maxiter {args.maxiter} --popsize "
+               f"{args.popsize} --margin {args.margin:g} --horizon {args.horizon:g} "
+               f"--seed {args.seed}")
+    notes = res.notes()
+    if "note" in doc:
+        notes = {"note": doc["note"], **notes}
+    out = Path(args.out) / path.name if args.out else path
+    out.write_text(header(rd.vehicle, res, command)
+                   + f"# the other loops' gains kept from: {made}\n"
+                   + res.gains.to_yaml(notes), encoding="utf-8")
+    print(f"{path.name}: wrote {out} ({time.perf_counter() - t0:.0f} s), worst "
+          f"{res.max_real_part.max():.4g} 1/s", file=sys.stderr, flush=True)
 
 
 if __name__ == "__main__":
