@@ -14,10 +14,13 @@ import numpy as np
 import pytest
 from conftest import FD_ATOL, FD_RTOL, central_difference
 from scipy.integrate import quad, solve_ivp
+from scipy.interpolate import CubicSpline
 from scipy.optimize import minimize
 
 from motorider_pin.control.neural import NeuralCommand, allocate_activations
-from motorider_pin.rider.groups import MUSCLE_GROUPS, POSTURE, muscle_group, steer_group
+from motorider_pin.rider import groups
+from motorider_pin.rider.groups import (MUSCLE_GROUPS, POSTURE, leg_group, muscle_group,
+                                        steer_group)
 from motorider_pin.rider.muscles import (
     ActivationDynamics,
     MuscleActuator,
@@ -28,7 +31,7 @@ from motorider_pin.rider.muscles import (
     elastic_fiber_velocity,
     rigid_tendon_state,
 )
-from motorider_pin.rider.paths import JointCrossingPath, WrapCylinder
+from motorider_pin.rider.paths import JointCrossingPath, WrapCylinder, rotate
 
 ACT = ActivationDynamics()
 CURVES = Thelen2003Curves()
@@ -291,10 +294,10 @@ def test_elbow_muscles_wrap_over_the_arm26_cylinder():
 # Groups
 # ---------------------------------------------------------------------------------------
 def test_registry_lists_valid_names():
-    with pytest.raises(ValueError, match=r"rider_lateral, rider_lean, steer"):
+    with pytest.raises(ValueError, match=r"leg, rider_lateral, rider_lean, steer"):
         muscle_group("wrist")
     assert {muscle_group(n).coordinate for n in MUSCLE_GROUPS} == {
-        "steer", "rider_lean", "rider_lateral"}
+        "steer", "rider_lean", "rider_lateral", "pelvis_y"}
 
 
 @pytest.mark.parametrize("name", sorted(MUSCLE_GROUPS))
@@ -304,12 +307,50 @@ def test_groups_are_antagonist_and_physiological(name):
     n = len(r) // 2  # right side first, then the mirrored left side
     np.testing.assert_allclose(r[:n], -r[n:], rtol=1e-13)  # mirror symmetry at q = 0
     assert (r > 0).any() and (r < 0).any()
-    # plausibility of the posture and geometry: published human moment arms are 0.5-10 cm,
-    # and fibres of a working posture sit on the Gaussian's useful range 0.5-1.5 l_opt
-    assert np.all((np.abs(r) > 0.005) & (np.abs(r) < 0.10))
+    # plausibility of the posture and geometry: published human moment arms about the
+    # anatomical joint (r / gain: the leg group's r is in m/m) are 0.5-10 cm, and fibres of
+    # a working posture sit on the Gaussian's useful range 0.5-1.5 l_opt -- except
+    # Gait2392's psoas at the seated 70 deg hip flexion (0.49 l_opt, f_L 0.56)
+    arm = r / np.array([abs(act.path.gain) for act in g.actuators])
+    assert np.all((np.abs(arm) > 0.005) & (np.abs(arm) < 0.10))
     for act in g.actuators:
-        assert 0.5 < act.rigid_state(0.5, 0.0, 0.0).normalized_fiber_length < 1.5
+        low = 0.45 if act.name.startswith("psoas") else 0.5
+        assert low < act.rigid_state(0.5, 0.0, 0.0).normalized_fiber_length < 1.5
         assert "osim" in act.muscle.source
+
+
+def test_leg_group_keeps_the_knees_on_the_motorcycle():
+    """The leg group's kinematics: sliding the pelvis by y (to the left) turns each femur
+    so that its knee moves by -y relative to the pelvis (Gait2392 pelvis frame: +y e_z,
+    z to the right), to first order in y; the hip-to-knee distance is kept."""
+    g = leg_group()
+    knee_angle = -POSTURE["knee_flexion"][0]
+    knee = (float(CubicSpline(*groups._KNEE_SPLINE_X, bc_type="natural")(knee_angle)),
+            float(CubicSpline(*groups._KNEE_SPLINE_Y, bc_type="natural")(knee_angle)), 0.0)
+    d = rotate((0.0, 0.0, 1.0), POSTURE["hip_flexion"][0], knee)
+    assert np.linalg.norm(d) == pytest.approx(0.4138, abs=1e-4)  # Gait2392's femur
+    for act in (g.actuators[0], g.actuators[len(g.actuators) // 2]):  # right, left
+        p = act.path
+        femur_knee = JointCrossingPath(p.origin, tuple(d), p.joint_center, p.axis, p.gain)
+        for y in (1e-3, -2e-3, 4e-3):
+            moved = femur_knee.insertion_point(y) - femur_knee.insertion_point(0.0)
+            np.testing.assert_allclose(moved, [0.0, 0.0, y], rtol=0, atol=0.6 * y * y / 0.41)
+
+
+def test_leg_group_mirror_symmetry_and_disjoint_muscles():
+    """Mirror symmetry (REP-103 y -> -y swaps the legs): r_left(y) = -r_right(-y) and
+    l_left(y) = l_right(-y); no muscle is in both the leg and the rider_lateral group."""
+    g = leg_group()
+    n = len(g.actuators) // 2
+    assert [a.name[:-2] for a in g.actuators[:n]] == [a.name[:-2] for a in g.actuators[n:]]
+    for y in (0.0, 0.01, -0.03, 0.05):
+        r, rm = g.moment_arms(y), g.moment_arms(-y)
+        np.testing.assert_allclose(r[n:], -rm[:n], rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(g.mtu_lengths(y)[n:], g.mtu_lengths(-y)[:n], rtol=1e-13)
+    assert not set(g.muscle_names) & set(muscle_group("rider_lateral").muscle_names)
+    # a slide to the left abducts the right hip: its abductors (glut_max1) shorten
+    assert g.moment_arms(0.0)[g.muscle_names.index("glut_max1_r")] > 0
+    assert g.moment_arms(0.0)[g.muscle_names.index("pect_r")] < 0  # an adductor
 
 
 def test_steer_moment_arm_is_half_width_times_elbow_arm_over_lever():

@@ -1,13 +1,21 @@
-# python analysis/tune_shipped.py biomechanical linear --speeds 10:80:8 --maxiter 40 --popsize 8 --roll 41 --seed 1
-# closed loop stable at every scheduled speed: True; worst real part -0.05052 1/s (max over operating points and activation lags)
-# tuned in 149 s (23616 evaluations)
+# python analysis/tune_shipped.py biomechanical linear --loops leg --speeds 10:80:8 --maxiter 20 --popsize 8 --margin 0.05 --horizon 4 --seed 1
+# closed loop stable at every scheduled speed: True; worst real part -0.05001 1/s (max over operating points and activation lags)
+# tuned in 59 s (4032 evaluations)
+# the other loops' gains kept from: python analysis/tune_shipped.py biomechanical linear --speeds 10:80:8 --maxiter 40 --popsize 8 --roll 41 --seed 1
 source: motorider tune --schedule (differential evolution, seed 1)
 tuned_for: {model: seed-motorcycle, rider: biomechanical, tyre: linear}
-units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*, N m s/m for speed_*)
-gains: {leg_kp: -164.3148879507761, leg_ki: 10509.683640468977, leg_kd: 133.08487070606435, speed_kp: 200.0,
-  speed_ki: 50.0}
+units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*; speed_kp N m s/m, speed_ki N m/m, speed_*_torque_max
+  N m, speed_brake_front_share 1)
+gains: {speed_kp: 200.0, speed_ki: 50.0, speed_brake_front_share: 0.7, speed_drive_torque_max: 1000.0,
+  speed_brake_torque_max: 2000.0}
 schedule:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
+  leg_kp: [1497.0817325421715, -3240.6541814410784, -11152.318648498762, -8333.703051953124, -6884.454505356594,
+    -2418.357442098669, -1522.2486909670852, -2012.1620232829662]
+  leg_ki: [1194.9038154844693, 2477.1299206662434, 2674.73226101663, 652.3284986581501, 1205.039583384253,
+    1011.4916396299911, 1325.3887143167153, 1070.6892689632052]
+  leg_kd: [183.7068479279509, 76.56413696428731, 286.6924995117479, -81.75574801269248, -108.85643677999911,
+    70.71277800138364, 141.45583582879206, -41.96025345341403]
   steer_kp: [333.3276742391404, 168.2978070038005, -100.85959395300881, 133.76616772545555, 105.82295666281168,
     171.1069293756891, 256.82384573160215, 231.01105376255128]
   steer_ki: [221.38557180394952, 142.31018227311534, -66.47049981632787, 353.75306387327987, 256.6928014605103,
@@ -32,7 +40,7 @@ operating_points:
   loops: [steer, lean, lateral, leg]
 spectrum:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
-  max_real_part: [-0.113991, -0.070532, -0.05052, -0.052318, -0.077649, -0.056301, -0.055881, -0.053276]
-  cost: [0.0875015, 0.0295613, 5.39357, 0.139117, 0.105923, 0.0519721, 0.0478247, 0.0536882]
+  max_real_part: [-0.052342, -0.070083, -0.050005, -0.050263, -0.066615, -0.051221, -0.054735, -0.051925]
+  cost: [0.0857026, 0.0295029, 5.34629, 0.129904, 0.10095, 0.050864, 0.0467256, 0.0531343]
   midpoints: [15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0]
-  midpoint_max_real_part: [-0.093282, -0.075952, -0.082924, -0.086651, -0.07635, -0.057778, -0.057373]
+  midpoint_max_real_part: [-0.085307, -0.07513, -0.080921, -0.059045, -0.064474, -0.054908, -0.055582]
