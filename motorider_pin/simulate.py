@@ -25,7 +25,7 @@ positive to the right about +x, steer positive to the left; ``e = phi_ref - phi`
   a passive run has neither controllers nor drive or brakes (torque-free).
 
 The loops are the table of :mod:`motorider_pin.control.loops`. With ``neural=True`` the
-steer, lean and lateral demands go through muscle groups of :mod:`motorider_pin.rider.groups`
+steer, lean, lateral and leg demands go through muscle groups of :mod:`motorider_pin.rider.groups`
 (:class:`~motorider_pin.control.neural.NeuralCommand`: allocation to excitations, activation
 lag, force limits) and act through the body:
 
@@ -36,10 +36,11 @@ lag, force limits) and act through the body:
 * massless arms (upper-body, rigid rider): the arms' torque acts like their spring-damper
   (:func:`~motorider_pin.control.arms.arm_element`), reacting on the upper body or on the
   rear frame that carries the rider;
-* lean and lateral torques act at the rider's own joints, reacting on the body below.
+* lean and lateral torques act at the rider's own joints, reacting on the body below;
+* the leg force [N] is the hip muscles' (group ``leg``) on the pelvis slide ``pelvis_y``,
+  reacting on the seat.
 
-The leg force, which has no muscle group, stays an ideal force. ``neural=False`` applies
-every demand as an ideal torque at its loop's coordinate (the steer joint for steering),
+``neural=False`` applies every demand as an ideal torque at its loop's coordinate (the steer joint for steering),
 for comparison.
 
 Runs that fail say so: capsize, contact loss, integrator failure and a diverging closed

@@ -499,3 +499,35 @@ def test_massless_tyre_spring_coordinates_run_the_python_loop(monkeypatch, rng):
     m = MANEUVERS["corner"](math.radians(20.0))
     with pytest.raises(closed_loop.NotCompilableError, match="massless coordinate"):
         closed_loop.build_closed_loop(rd, m, 30.0, rigid_rolling_gains("rigid"), jit=False)
+
+
+def test_leg_force_through_the_hip_muscles_in_the_pelvis_disturbance():
+    """The biomechanical rider's leg loop (Eq. 9) through the leg muscle group: in the
+    paper's pelvis disturbance (200 N for 0.2 s at 60 m/s, linear tyres) the generalised
+    force on ``pelvis_y`` is the seat pair's plus the hip muscles' ``sum r_i F_T,i``
+    (recomputed from the recorded activations), no ideal force; the delivered force
+    follows the demand with the activation lag (between OpenSim's 5 ms and 78 ms)."""
+    from motorider_pin.control.neural import NeuralCommand
+    from motorider_pin.rider.groups import muscle_group
+
+    rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="biomechanical", tyre="linear"))
+    gains = ControlGains.from_file(default_gains_path(rd.vehicle)).at(60.0)
+    run = simulate(rd, MANEUVERS["pelvis_disturbance"](), 60.0, 1.5, gains=gains)
+    assert run.completed, run.status
+    s, iy = run.signals, rd.vehicle.index("pelvis_y")
+    demand, delivered = s["leg_demand"], s["leg_delivered"]
+    np.testing.assert_allclose(run.tau[:, iy], s["pelvis_seat_force"] + delivered,
+                               rtol=0, atol=1e-9)
+    cmd = NeuralCommand(muscle_group("leg"))
+    a = np.array([s[f"activation_{mu}"] for mu in cmd.group.muscle_names]).T
+    muscles = [cmd.delivered_torque(a[k], run.q[k, iy], run.v[k, iy]) for k in range(len(a))]
+    np.testing.assert_allclose(delivered, muscles, rtol=0, atol=1e-9)
+    pulse = (run.t >= 1.0) & (run.t <= 1.2)
+    assert np.abs(demand[pulse]).max() > 10.0  # the loop works
+    assert np.abs(delivered - demand)[pulse].max() > 0.1 * np.abs(demand[pulse]).max()
+    # follows with a lag: the delayed demand best matches the delivered force
+    step = run.t[1] - run.t[0]
+    corr = [np.corrcoef(demand[: len(demand) - k], delivered[k:])[0, 1] for k in range(1, 12)]
+    best = 1 + int(np.argmax(corr))
+    assert max(corr) > 0.95 and 0.005 <= best * step <= 0.08
+    assert np.corrcoef(demand, delivered)[0, 1] < max(corr)

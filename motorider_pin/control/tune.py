@@ -14,7 +14,7 @@ loop, for a roll reference ``r`` (deviations from the operating point):
     dT_k/dt = (u_k - T_k) / tau_k                       (activation lag, muscle loops)
 
 ``u_k`` is the loop's demand and ``T_k`` the torque the muscles deliver: each loop driven by
-a muscle group (steer, lean, lateral; the leg force is ideal) lags its demand by a first-
+a muscle group (steer, lean, lateral, leg: every loop) lags its demand by a first-
 order **activation lag** (:func:`activation_lags`, from the time constants of
 :class:`~motorider_pin.rider.muscles.ActivationDynamics`). The steer torque acts as the
 simulation applies it by default: through the arms (:func:`closed_loop`).
@@ -161,10 +161,10 @@ def _loops(rd: ReducedDynamics, loops: tuple[str, ...]) -> list[tuple[str, str]]
 
 def loop_capacity(rd: ReducedDynamics, loop: str, coord: str,
                   q: np.ndarray | None = None) -> tuple[float, float]:
-    """``(min, max)`` demand [N m] the loop's muscle group can deliver at rest (full
-    activation of the agonists), in the loop's own units: for steering through the hands,
-    the steer-equivalent torque at which the first elbow saturates. ``(-inf, inf)`` for a
-    loop without muscles (the leg force)."""
+    """``(min, max)`` demand the loop's muscle group can deliver at rest (full activation of
+    the agonists), in the loop's own units (N m; N for the leg force): for steering through
+    the hands, the steer-equivalent torque at which the first elbow saturates.
+    ``(-inf, inf)`` for a loop without muscles."""
     from ..rider.groups import elbow_group, muscle_group
     from .neural import NeuralCommand
 
@@ -224,7 +224,7 @@ def closed_loop(
     gains : ControlGains
         Gains; a schedule is evaluated at ``speed`` (:meth:`ControlGains.at`).
     activation : bool or float
-        Activation lag of the muscle loops (steer, lean, lateral): True, the slow lag of
+        Activation lag of the muscle loops (steer, lean, lateral, leg): True, the slow lag of
         :func:`activation_lags`; a number, that time constant [s]; False or 0, ideal
         torques (no lag states).
     roll : float
