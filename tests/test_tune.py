@@ -146,7 +146,8 @@ def test_loop_capacity_is_the_muscle_groups():
     rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="upper_body"))
     lo, hi = loop_capacity(rd, "steer", "steer")
     assert lo < 0 < hi and 10.0 < hi < 1000.0
-    assert loop_capacity(rd, "leg", "pelvis_y") == (-math.inf, math.inf)
+    lo, hi = loop_capacity(rd, "leg", "pelvis_y")  # the hip muscles on the pelvis slide [N]
+    assert lo == pytest.approx(-hi, rel=1e-12) and 100.0 < hi < 1000.0  # mirror symmetric
 
 
 @pytest.mark.slow
