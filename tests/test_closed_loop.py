@@ -177,6 +177,8 @@ def test_force_map_follows_the_python_actuators():
     assert steer.arms is not None and B.shape == (veh.nv, 5)  # 2 elbows, lean, lateral, leg
     assert not B[veh.index("steer")].any()
     assert B[veh.index("elbow_left"), 0] == B[veh.index("elbow_right"), 1] == 1.0
+    leg = next(lp for lp in loops if lp.name == "leg")  # the hip muscles on the pelvis slide
+    assert leg.group.name == "leg" and leg.muscle and B[veh.index("pelvis_y"), 4] == 1.0
     rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="upper_body"))
     loops = closed_loop._loops(rd, m, rigid_rolling_gains("upper_body"), True)
     np.testing.assert_array_equal(closed_loop.force_map(rd, loops)[:, 0],

@@ -37,11 +37,12 @@ acting on one named rider coordinate, the three actions of the seed paper (secti
     closures), so the knees stay where they are on the motorcycle: sliding the pelvis by
     ``y`` moves each knee by ``-y`` relative to the pelvis, which rotates each femur about
     its hip centre by ``y / |d|`` (``d`` hip-to-knee, ``|d|`` = 0.414 m) about the axis
-    ``d x lateral`` -- it abducts the hip on the side the pelvis moves away from and adducts
-    the other (to first order in ``y``; the knee's O(y^2) drift along the thigh neglected).
-    The knee flexion does not change to first order (the thigh's motion is normal to the
-    leg's sagittal plane), so the knee-crossing muscles' knee parts are not involved; the
-    biarticular ones (hamstrings, rectus femoris, gracilis, sartorius, tensor fasciae latae)
+    ``d x lateral`` -- for ``y > 0`` it abducts the right hip and adducts the left (to
+    first order in ``y``; the knee's O(y^2) drift along the thigh neglected).
+    At 90 deg knee flexion that axis is the shank's long axis: relative to the shank the
+    femur turns about it (knee axial rotation, which a flexed knee allows; Gait2392's knee
+    is a hinge), so the knee flexion does not change and the knee-only muscles are not
+    involved; the biarticular ones (hamstrings, rectus femoris, gracilis, sartorius, tensor fasciae latae)
     would change length through the pelvis-to-tibia span and are left out (their path
     would need the shank, fixed to the motorcycle, as a third body).
 
@@ -379,7 +380,7 @@ def leg_group(
         (f"hip flexion {hip_flexion:.4f} rad and knee flexion {knee_flexion:.4f} rad fixed "
          "(seated posture, feet on the pegs, knees against the tank)",
          "first order in y: the knee's O(y^2) drift along the thigh neglected, knee flexion "
-         "unchanged",
+         "unchanged (the femur turns about the shank's long axis: knee axial rotation)",
          "biarticular knee muscles (hamstrings, rectus femoris, gracilis, sartorius, tensor "
          "fasciae latae) left out; gluteus minimus 1 and quadratus femoris left out (moment "
          "arm below 6 mm/m at the posture)",
