@@ -40,8 +40,8 @@ lag, force limits) and act through the body:
 * the leg force [N] is the hip muscles' (group ``leg``) on the pelvis slide ``pelvis_y``,
   reacting on the seat.
 
-``neural=False`` applies every demand as an ideal torque at its loop's coordinate (the steer joint for steering),
-for comparison.
+``neural=False`` applies every demand as an ideal torque (or force) at its loop's
+coordinate (the steer joint for steering), for comparison.
 
 Runs that fail say so: capsize, contact loss, integrator failure and a diverging closed
 loop (:class:`DivergenceRule`) end the run, whose ``status``/``outcome`` say what and when.

@@ -19,8 +19,7 @@ from scipy.optimize import minimize
 
 from motorider_pin.control.neural import NeuralCommand, allocate_activations
 from motorider_pin.rider import groups
-from motorider_pin.rider.groups import (MUSCLE_GROUPS, POSTURE, leg_group, muscle_group,
-                                        steer_group)
+from motorider_pin.rider.groups import MUSCLE_GROUPS, POSTURE, leg_group, muscle_group, steer_group
 from motorider_pin.rider.muscles import (
     ActivationDynamics,
     MuscleActuator,

@@ -42,9 +42,9 @@ acting on one named rider coordinate, the three actions of the seed paper (secti
     At 90 deg knee flexion that axis is the shank's long axis: relative to the shank the
     femur turns about it (knee axial rotation, which a flexed knee allows; Gait2392's knee
     is a hinge), so the knee flexion does not change and the knee-only muscles are not
-    involved; the biarticular ones (hamstrings, rectus femoris, gracilis, sartorius, tensor fasciae latae)
-    would change length through the pelvis-to-tibia span and are left out (their path
-    would need the shank, fixed to the motorcycle, as a third body).
+    involved; the biarticular ones (hamstrings, rectus femoris, gracilis, sartorius,
+    tensor fasciae latae) would change length through the pelvis-to-tibia span and are left
+    out (their path would need the shank, fixed to the motorcycle, as a third body).
 
 Path geometry and all muscle properties (``max_isometric_force`` [N],
 ``optimal_fiber_length`` [m], ``tendon_slack_length`` [m], ``pennation_angle_at_optimal``
