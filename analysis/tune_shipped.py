@@ -27,6 +27,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from motorider_pin.control.gains import default_gains_path
 from motorider_pin.control.tune import tune_schedule
@@ -75,12 +76,16 @@ def main(argv=None) -> int:
     a, b, n = args.speeds.split(":")
     speeds = np.linspace(float(a), float(b), int(n))
     loops = tuple(args.loops.split(",")) if args.loops else LOOPS[args.rider]
+    if unknown := set(loops) - set(LOOPS[args.rider]) - {"leg"}:
+        ap.error(f"--loops: unknown loop(s) {', '.join(sorted(unknown))}")
     warm: list[ControlGains] = []
     for tyre in args.tyres:
         veh = build_vehicle("seed-motorcycle", rider=args.rider, tyre=tyre)
         rd = ReducedDynamics(veh)
         path = default_gains_path(veh)
         if args.loops:  # the file's other gains kept: its schedule is the base
+            if not path.is_file():
+                ap.error(f"--loops: no shipped file {path} to re-tune")
             retune(args, rd, path, loops, speeds)
             continue
         rigid_path = default_gains_path(build_vehicle("seed-motorcycle", rider=args.rider))
@@ -122,12 +127,12 @@ def main(argv=None) -> int:
 def retune(args, rd, path: Path, loops: tuple[str, ...], speeds: np.ndarray) -> None:
     """Re-tune ``loops`` of the shipped file ``path`` about its own operating points, its
     other gains kept, and write it back with the new spectrum."""
-    import yaml
-
     old = ControlGains.from_file(path)
     text = path.read_text(encoding="utf-8")
     doc = yaml.safe_load(text)
-    made = text.splitlines()[0].lstrip("# ")
+    kept = "# the other loops' gains kept from: "
+    made = next((line for line in text.splitlines() if line.startswith(kept)),
+                kept + text.splitlines()[0].lstrip("# "))  # the first re-tune: its maker
     points = doc.get("operating_points", {})
     t0 = time.perf_counter()
     res = tune_schedule(rd, speeds, loops=loops, seed=args.seed, maxiter=args.maxiter,
@@ -145,7 +150,7 @@ def retune(args, rd, path: Path, loops: tuple[str, ...], speeds: np.ndarray) -> 
         notes = {"note": doc["note"], **notes}
     out = Path(args.out) / path.name if args.out else path
     out.write_text(header(rd.vehicle, res, command)
-                   + f"# the other loops' gains kept from: {made}\n"
+                   + made + "\n"
                    + res.gains.to_yaml(notes), encoding="utf-8")
     print(f"{path.name}: wrote {out} ({time.perf_counter() - t0:.0f} s), worst "
           f"{res.max_real_part.max():.4g} 1/s", file=sys.stderr, flush=True)
