@@ -350,6 +350,12 @@ def test_leg_group_mirror_symmetry_and_disjoint_muscles():
     # a slide to the left abducts the right hip: its abductors (glut_max1) shorten
     assert g.moment_arms(0.0)[g.muscle_names.index("glut_max1_r")] > 0
     assert g.moment_arms(0.0)[g.muscle_names.index("pect_r")] < 0  # an adductor
+    # at rest (a_min) the muscles' force on the slide is odd in y and restoring
+    nc = NeuralCommand(g)
+    for y in (0.005, 0.02):
+        f = nc.delivered_torque(nc.initial_state(y), y, 0.0)
+        assert f < 0 and nc.delivered_torque(nc.initial_state(-y), -y, 0.0) == pytest.approx(
+            -f, rel=1e-12)
 
 
 def test_steer_moment_arm_is_half_width_times_elbow_arm_over_lever():
