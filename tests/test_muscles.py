@@ -321,7 +321,7 @@ def test_groups_are_antagonist_and_physiological(name):
 def test_leg_group_keeps_the_knees_on_the_motorcycle():
     """The leg group's kinematics: sliding the pelvis by y (to the left) turns each femur
     so that its knee moves by -y relative to the pelvis (Gait2392 pelvis frame: +y e_z,
-    z to the right), to first order in y; the hip-to-knee distance is kept."""
+    z to the right), to first order in y (the drift along the thigh is y^2 / (2 |d|))."""
     g = leg_group()
     knee_angle = -POSTURE["knee_flexion"][0]
     knee = (float(CubicSpline(*groups._KNEE_SPLINE_X, bc_type="natural")(knee_angle)),
