@@ -3,7 +3,7 @@
     python analysis/tune_shipped.py RIDER [TYRE ...] [--speeds 10:80:8] [--maxiter N]
         [--popsize N] [--roll DEG] [--margin RATE]
         [--horizon S] [--settle S FRACTION] [--overshoot FRACTION] [--turn-up-to SPEED]
-        [--setpoint-weights-only] [--out DIR]
+        [--loops LOOP[,LOOP...]] [--setpoint-weights-only] [--out DIR]
 
 For each tyre model in order (rigid first: the tyre models are warm-started from its
 schedule), :func:`motorider_pin.control.tune.tune_schedule` tunes the rider's loops per
@@ -17,6 +17,10 @@ With ``--setpoint-weights-only`` the files' feedback gains are kept and only the
 set-point weights are chosen again (:func:`motorider_pin.control.tune.setpoint_weights`,
 per scheduled speed, about the file's operating points, with this command's cost options):
 the closed-loop spectrum written in the file does not depend on them and stays as it is.
+
+``--loops`` re-tunes only those loops (e.g. ``leg``) about the file's own operating points,
+keeping the file's other gains (its schedule) as they are; the header then names the
+command that made those.
 """
 
 from __future__ import annotations
@@ -73,17 +77,27 @@ def main(argv=None) -> int:
     ap.add_argument("--note", default=None, help="a note written into the files (tyres)")
     ap.add_argument("--setpoint-weights-only", action="store_true",
                     help="keep the files' feedback gains; choose only the set-point weights")
+    ap.add_argument("--loops", default=None,
+                    help="re-tune only these loops (comma-separated), the file's other gains "
+                         "kept")
     args = ap.parse_args(argv)
     if args.setpoint_weights_only:
         return add_setpoint_weights(args)
     a, b, n = args.speeds.split(":")
     speeds = np.linspace(float(a), float(b), int(n))
-    loops = LOOPS[args.rider]
+    loops = tuple(args.loops.split(",")) if args.loops else LOOPS[args.rider]
+    if unknown := set(loops) - set(LOOPS[args.rider]) - {"leg"}:
+        ap.error(f"--loops: unknown loop(s) {', '.join(sorted(unknown))}")
     warm: list[ControlGains] = []
     for tyre in args.tyres:
         veh = build_vehicle("seed-motorcycle", rider=args.rider, tyre=tyre)
         rd = ReducedDynamics(veh)
         path = default_gains_path(veh)
+        if args.loops:  # the file's other gains kept: its schedule is the base
+            if not path.is_file():
+                ap.error(f"--loops: no shipped file {path} to re-tune")
+            retune(args, rd, path, loops, speeds)
+            continue
         rigid_path = default_gains_path(build_vehicle("seed-motorcycle", rider=args.rider))
         base = ControlGains.from_file(rigid_path) if rigid_path.is_file() else ControlGains()
         base = ControlGains(**{g: getattr(base.at(speeds[0]), g)
@@ -167,6 +181,36 @@ def add_setpoint_weights(args) -> int:
         atomic_write(out, lambda f, b=body: f.write(b.encode("utf-8")))
         print(f"{args.rider}/{tyre}: wrote {out}", file=sys.stderr, flush=True)
     return 0
+def retune(args, rd, path: Path, loops: tuple[str, ...], speeds: np.ndarray) -> None:
+    """Re-tune ``loops`` of the shipped file ``path`` about its own operating points, its
+    other gains kept, and write it back with the new spectrum."""
+    old = ControlGains.from_file(path)
+    text = path.read_text(encoding="utf-8")
+    doc = yaml.safe_load(text)
+    kept = "# the other loops' gains kept from: "
+    made = next((line for line in text.splitlines() if line.startswith(kept)),
+                kept + text.splitlines()[0].lstrip("# "))  # the first re-tune: its maker
+    points = doc.get("operating_points", {})
+    t0 = time.perf_counter()
+    res = tune_schedule(rd, speeds, loops=loops, seed=args.seed, maxiter=args.maxiter,
+                        popsize=args.popsize, rolls=tuple(points.get("rolls_rad", (0.0,))),
+                        base=old, warm=[old], margin=args.margin, horizon=args.horizon,
+                        turn_up_to=points.get("turns_up_to_speed", math.inf),
+                        progress=lambda s: print(f"{path.name}: {s}", file=sys.stderr,
+                                                 flush=True))
+    command = (f"python analysis/tune_shipped.py {args.rider} {rd.vehicle.tyre} --loops "
+               f"{','.join(loops)} --speeds {args.speeds} --maxiter {args.maxiter} --popsize "
+               f"{args.popsize} --margin {args.margin:g} --horizon {args.horizon:g} "
+               f"--seed {args.seed}")
+    notes = res.notes()
+    if "note" in doc:
+        notes = {"note": doc["note"], **notes}
+    out = Path(args.out) / path.name if args.out else path
+    out.write_text(header(rd.vehicle, res, command)
+                   + made + "\n"
+                   + res.gains.to_yaml(notes), encoding="utf-8")
+    print(f"{path.name}: wrote {out} ({time.perf_counter() - t0:.0f} s), worst "
+          f"{res.max_real_part.max():.4g} 1/s", file=sys.stderr, flush=True)
 
 
 if __name__ == "__main__":
