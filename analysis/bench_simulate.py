@@ -21,9 +21,11 @@ not CPU time. It prints and, with ``--json OUT``, writes per case:
     pays (the graph and integrators are kept in the model's cache; the new speed's
     equilibrium and the case's initial state are computed);
   * the profile of the run: CVODES steps, error-test and Newton convergence failures,
-    Newton iterations, ``rhs_evaluations``, Jacobian or Jacobian-vector-product calls, CPU
-    seconds in the right-hand side, in the derivatives and in the rest (the integrator's
-    linear algebra, output sampling and projection, events);
+    Newton iterations, ``rhs_evaluations`` (and ``rhs_evaluations_per_second``: in each
+    simulated second, where the roll-in's small steps show), Jacobian or
+    Jacobian-vector-product calls, CPU seconds in the right-hand side, in the derivatives
+    and in the rest (the integrator's linear algebra, output sampling and projection,
+    events);
   * the run's status and its final roll [deg].
 
 ``--rtol`` changes the integration tolerance (``simulate``'s default 1e-7, atol = rtol/100)
@@ -46,6 +48,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from threadpoolctl import threadpool_limits
 
 from motorider_pin import ReducedDynamics, build_vehicle
@@ -87,6 +90,13 @@ def build(rider: str, tyre: str, args: argparse.Namespace):
     return rd, gains, maneuver, cl, parts, os.times().children_user > children
 
 
+def per_second(t, evaluations) -> list[int]:
+    """Right-hand-side evaluations in each whole simulated second (from the run's
+    cumulative count at the output times)."""
+    marks = [float(evaluations[np.searchsorted(t, k - 1e-9)]) for k in range(int(t[-1]) + 1)]
+    return [int(b - a) for a, b in zip(marks, marks[1:])]
+
+
 def cached_build(rider: str, tyre: str, argv: list[str]) -> dict:
     """The build in a second process, from the libraries the first left in the cache:
     its parts' CPU seconds (the process's own measurement, imports excluded)."""
@@ -116,6 +126,7 @@ def bench(rider: str, tyre: str, args: argparse.Namespace, argv: list[str]) -> d
         "cached_build_s": None,
         "cached_build_parts_s": None,
         "rhs_evaluations": int(res.signals["rhs_evaluations"][-1]),
+        "rhs_evaluations_per_second": per_second(res.t, res.signals["rhs_evaluations"]),
         "simulated_s": simulated,
         "cpu_s": run_cpu,
         "wall_s": wall,
@@ -212,6 +223,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"({r['rhs_cpu_s']:.2f} s), [{r['newton']}] jacobians {r['jacobians']} "
                       f"products {r['jacobian_products']} ({r['derivative_cpu_s']:.2f} s), "
                       f"other {r['other_cpu_s']:.2f} s")
+                print(f"    rhs per simulated second {r['rhs_evaluations_per_second']}")
     if args.json:
         write_json(args.json, results)
     return 0
