@@ -22,10 +22,10 @@ not CPU time. It prints and, with ``--json OUT``, writes per case:
     equilibrium and the case's initial state are computed);
   * the profile of the run: CVODES steps, error-test and Newton convergence failures,
     Newton iterations, ``rhs_evaluations`` (and ``rhs_evaluations_per_second``: in each
-    simulated second, where the roll-in's small steps show), Jacobian or
-    Jacobian-vector-product calls, CPU seconds in the right-hand side, in the derivatives
-    and in the rest (the integrator's linear algebra, output sampling and projection,
-    events);
+    simulated second, the last one partial, where the roll-in's small steps show),
+    Jacobian or Jacobian-vector-product calls, CPU seconds in the right-hand side, in the
+    derivatives and in the rest (the integrator's linear algebra, output sampling and
+    projection, events);
   * the run's status and its final roll [deg].
 
 ``--rtol`` changes the integration tolerance (``simulate``'s default 1e-7, atol = rtol/100)
@@ -91,10 +91,11 @@ def build(rider: str, tyre: str, args: argparse.Namespace):
 
 
 def per_second(t, evaluations) -> list[int]:
-    """Right-hand-side evaluations in each whole simulated second (from the run's
-    cumulative count at the output times)."""
-    marks = [float(evaluations[np.searchsorted(t, k - 1e-9)]) for k in range(int(t[-1]) + 1)]
-    return [int(b - a) for a, b in zip(marks, marks[1:])]
+    """Right-hand-side evaluations in each simulated second (the last one partial), from
+    the run's cumulative count at the output times."""
+    ends = [*np.arange(1.0, t[-1] - 1e-9), t[-1]] if t[-1] > 0 else []
+    marks = [0.0] + [float(evaluations[np.searchsorted(t, e - 1e-9)]) for e in ends]
+    return [int(d) for d in np.diff(marks)]
 
 
 def cached_build(rider: str, tyre: str, argv: list[str]) -> dict:

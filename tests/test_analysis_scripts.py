@@ -51,6 +51,7 @@ def test_bench_simulate_runs(tmp_path, capsys):
     for entry in data.values():
         assert entry["real_time_factor"] > 0 and entry["build_s"] > 0
         assert entry["rhs_evaluations"] > 0
+        assert sum(entry["rhs_evaluations_per_second"]) == entry["rhs_evaluations"]
     assert "rigid/linear" in capsys.readouterr().out
 
 
