@@ -15,8 +15,10 @@ from the file it replaces. One line per finished speed on stderr.
 
 With ``--setpoint-weights-only`` the files' feedback gains are kept and only the loops'
 set-point weights are chosen again (:func:`motorider_pin.control.tune.setpoint_weights`,
-per scheduled speed, about the file's operating points, with this command's cost options):
-the closed-loop spectrum written in the file does not depend on them and stays as it is.
+per scheduled speed, about the file's operating points, with this command's cost options;
+where the file has a steady turn at that speed, refined on the simulated corner to its
+roll): the closed-loop spectrum written in the file does not depend on them and stays as
+it is.
 
 ``--loops`` re-tunes only those loops (e.g. ``leg``) about the file's own operating points,
 keeping the file's other gains (its schedule) as they are; the header then names the
@@ -153,7 +155,7 @@ def add_setpoint_weights(args) -> int:
         per_speed, costs = [], []
         for V in speeds:
             at = point_rolls(ops["rolls_rad"], V, turns_to)
-            g = setpoint_weights(rd, gains, V, loops, at, **opts)
+            g = setpoint_weights(rd, gains, V, loops, at, corner=max(at) or None, **opts)
             per_speed.append(g)
             costs.append(step_cost(rd, g, V, loops, at, **opts))
             print(f"{args.rider}/{tyre} {V:g} m/s: " + ", ".join(

@@ -263,7 +263,7 @@ def test_compiled_divergence_equals_python():
     g = replace(rigid_rolling_gains("rigid").at(20.0), steer_kp=397.141221035368,
                 steer_ki=20.812151384771926, steer_kd=41.06610843031249)
     big = replace(g, **{k: 10 * getattr(g, k) for k in ControlGains.gain_names()
-                        if not k.startswith("speed")})
+                        if not k.startswith("speed") and not k.endswith("_setpoint_weight")})
     m = MANEUVERS["corner"](math.radians(41.0))
     a = simulate(rd, m, 20.0, 8.0, gains=big)
     b = simulate(rd, m, 20.0, 8.0, gains=big, compiled=False)

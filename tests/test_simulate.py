@@ -300,7 +300,7 @@ def test_cli_diverging_loop_exits_1(tmp_path, capsys, rigid_gains):
     earlier = replace(rigid_gains, steer_kp=397.141221035368, steer_ki=20.812151384771926,
                       steer_kd=41.06610843031249)
     big = {g: 10 * getattr(earlier, g) for g in ControlGains.gain_names()
-           if not g.startswith("speed")}
+           if not g.startswith("speed") and not g.endswith("_setpoint_weight")}
     gains = tmp_path / "g10.yaml"
     gains.write_text(replace(rigid_gains, **big).to_yaml())
     out = tmp_path / "run.npz"

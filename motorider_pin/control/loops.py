@@ -65,7 +65,7 @@ check each against the printed equation, ``tests/paper_controllers.py``):
   motorcycle with linear tyres (the shipped gains at 20 m/s, a roll step in the exact
   linearisation): overshoot 42 % with ``b = 1``, 16 % with 0.5 (rigid rider); 32 % and
   2 % (biomechanical rider). :func:`~motorider_pin.control.tune.setpoint_weights` chooses
-  ``b`` after the feedback gains, on the same cost.
+  ``b`` after the feedback gains: on the same step cost, then on the simulated corner.
 * SI units throughout: angles in rad, rates in rad/s, torques in N m, forces in N; e.g.
   ``K_strp`` in N m/rad, ``K_strI`` in N m/(rad s), ``K_strD`` in N m s/rad.
 """

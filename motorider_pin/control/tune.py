@@ -67,6 +67,7 @@ __all__ = [
     "TuneResult",
     "activation_lags",
     "closed_loop",
+    "corner_cost",
     "loop_capacity",
     "operating_point",
     "point_rolls",
@@ -409,22 +410,56 @@ def step_cost(rd: ReducedDynamics, gains: ControlGains, speed: float, loops: Seq
         for r in rolls]))
 
 
+def corner_cost(rd: ReducedDynamics, gains: ControlGains, speed: float, roll: float, *,
+                duration: float = 8.0, limit_weight: float = 10.0,
+                settle: tuple[float, float] | None = None, overshoot: float | None = None,
+                **_ignored) -> float:
+    """The cost of the simulated corner (:func:`motorider_pin.simulate.simulate`, the
+    ``corner`` manoeuvre to ``roll`` [rad] at ``speed`` [m/s] for ``duration`` [s], the
+    rider's muscles in the loop): the mean squared roll error relative to ``roll`` times the
+    duration, plus the module's ``settle`` term (``t_s`` counted from the end of the roll-in,
+    2 s) and ``overshoot`` term on the roll; a run that fails (capsize, contact loss,
+    divergence) costs ``1e3`` plus the time it did not reach."""
+    from ..simulate import MANEUVERS, simulate
+
+    run = simulate(rd, MANEUVERS["corner"](roll), float(speed), duration, gains=gains.at(speed))
+    if not run.completed:
+        return 1e3 + duration - float(run.end_time)
+    phi = run.q[:, rd.vehicle.index("roll")]
+    err = (run.signals["roll_reference"] - phi) / roll
+    J = float(np.mean(err**2)) * duration
+    if settle is not None:
+        t_s, tol = settle
+        late = float(np.abs(err[run.t >= 2.0 + t_s]).max()) / tol - 1.0
+        J += limit_weight * max(late, 0.0) ** 2
+    if overshoot is not None:
+        over = float(phi.max() / roll) - 1.0
+        J += limit_weight * max(over / overshoot - 1.0, 0.0) ** 2
+    return J
+
+
 def setpoint_weights(rd: ReducedDynamics, gains: ControlGains, speeds: float | Sequence[float],
                      loops: Sequence[str], rolls: Sequence[float] = (0.0,), *,
                      target: float = 0.2, horizon: float = 4.0, effort: float = 1e-5,
                      through_body: bool = True, limit_weight: float = 10.0,
                      settle: tuple[float, float] | None = None,
-                     overshoot: float | None = None, **_ignored) -> ControlGains:
+                     overshoot: float | None = None, corner: float | None = None,
+                     corner_evaluations: int = 40, **_ignored) -> ControlGains:
     """``gains`` with the set-point weights ``b`` [-] of the loops on the roll reference
-    (:attr:`~motorider_pin.control.loops.Loop.setpoint_weight_name`) chosen in [0, 1] to
-    minimise the mean step-response cost over the operating points ``rolls`` at ``speeds``
-    [m/s] (the module's cost, slow activation lag), the feedback gains kept. A schedule
-    is evaluated at the first speed (a one-speed search per scheduled speed is
-    :func:`tune_schedule`'s).
+    (:attr:`~motorider_pin.control.loops.Loop.setpoint_weight_name`) chosen in [0, 1], the
+    feedback gains kept.
+
+    First they minimise the mean step-response cost over the operating points ``rolls`` at
+    ``speeds`` [m/s] (:func:`step_cost`: the module's cost, slow activation lag); then, with
+    ``corner`` (a roll [rad]), starting there, the cost of the simulated corner to that roll
+    (:func:`corner_cost`, at most ``corner_evaluations`` runs per speed): the 41 deg
+    roll-in from straight running is not small, and the linear step's best ``b`` is not
+    the nonlinear manoeuvre's. A schedule is evaluated at the first speed (one search per
+    scheduled speed is :func:`tune_schedule`'s).
 
     ``b`` weights the reference in the proportional term only, so the closed-loop
-    eigenvalues are those of the feedback gains whatever ``b`` is: the search is a small
-    bounded one (Powell) after the gain search, not part of it. A closed loop that is not
+    eigenvalues are those of the feedback gains whatever ``b`` is: the searches are small
+    bounded ones (Powell) after the gain search, not part of it. A closed loop that is not
     stable is returned as it is.
     """
     speeds = [float(v) for v in np.atleast_1d(speeds)]
@@ -438,16 +473,29 @@ def setpoint_weights(rd: ReducedDynamics, gains: ControlGains, speeds: float | S
             "through_body": through_body, "limit_weight": limit_weight, "settle": settle,
             "overshoot": overshoot}
 
-    def cost(b) -> float:
-        g = replace(gains, **dict(zip(names, np.clip(b, 0.0, 1.0), strict=True)))
-        return float(np.mean([step_cost(rd, g, V, loops, rolls, **opts) for V in speeds]))
+    def weighted(b) -> ControlGains:
+        return replace(gains, **dict(zip(names, map(float, np.clip(b, 0.0, 1.0)),
+                                         strict=True)))
 
-    x0 = np.array([getattr(gains, n) for n in names])
-    res = minimize(cost, x0, method="Powell", bounds=[(0.0, 1.0)] * len(names),
-                   options={"xtol": 1e-3, "ftol": 1e-6})
-    best = res.x if res.fun < cost(x0) else x0
-    return replace(gains, **{n: float(v) for n, v in zip(names, np.clip(best, 0, 1),
-                                                           strict=True)})
+    def search(cost, x0, **options):
+        res = minimize(cost, x0, method="Powell", bounds=[(0.0, 1.0)] * len(names),
+                       options=options)
+        return np.clip(res.x, 0.0, 1.0) if res.fun < cost(x0) else x0
+
+    def linear(b) -> float:
+        return float(np.mean([step_cost(rd, weighted(b), V, loops, rolls, **opts)
+                              for V in speeds]))
+
+    best = search(linear, np.array([getattr(gains, n) for n in names]),
+                  xtol=1e-3, ftol=1e-6)
+    if corner:
+        def simulated(b) -> float:
+            return float(np.mean([corner_cost(rd, weighted(b), V, corner, **opts)
+                                  for V in speeds]))
+
+        best = search(simulated, best, xtol=1e-2, ftol=1e-4,
+                      maxfev=corner_evaluations * len(speeds))
+    return weighted(best)
 
 
 def _closed_loops(rd, active: list[str], base: ControlGains) -> list[tuple[str, str]]:
@@ -506,6 +554,7 @@ def tune(
     rolls: Sequence[float] = (0.0,),
     limit_weight: float = 10.0,
     warm: Sequence[ControlGains] = (),
+    corner: bool = True,
 ) -> TuneResult:
     """Search one set of PID gains with differential evolution; reproducible with ``seed``.
 
@@ -535,6 +584,9 @@ def tune(
         Weight of the torque-limit penalty.
     warm : sequence of ControlGains
         Warm starts (members of the initial population).
+    corner : bool
+        With a steady turn among ``rolls``, refine the set-point weights on the simulated
+        corner to the largest roll (:func:`setpoint_weights`).
     """
     speeds = np.asarray(speeds, dtype=float)
     base = (base or ControlGains()).at(float(speeds[0]))
@@ -549,7 +601,7 @@ def tune(
     res = _tune_core(rd, speeds, [lp for lp, _ in cl], names, bounds, limits, base, seed,
                      maxiter, popsize,
                      target, horizon, effort, margin, through_body, rolls, limit_weight,
-                     warm, count, bar, "")
+                     warm, count, bar, "", corner=corner)
     bar.close()
     gains = res[0]
     eigs = [np.linalg.eigvals(closed_loop(rd, V, gains, tuple(lp for lp, _ in cl),
@@ -561,7 +613,7 @@ def tune(
 
 def _tune_core(rd, speeds, active, names, bounds, limits, base, seed, maxiter, popsize,
                target, horizon, effort, margin, through_body, rolls, limit_weight, warm,
-               count, bar, label, previous=None, settle=None, overshoot=None):
+               count, bar, label, previous=None, settle=None, overshoot=None, corner=False):
     """One search; with ``previous = (speed, gains)`` (the neighbouring scheduled speed's
     result) the straight run half-way between it and this speed, with the gains
     interpolated between the two, must be stable too (the schedule's interpolation)."""
@@ -604,7 +656,8 @@ def _tune_core(rd, speeds, active, names, bounds, limits, base, seed, maxiter, p
     # The set-point weights after the gains: they leave the spectrum as it is.
     best = setpoint_weights(rd, make(res.x), speeds, active, rolls, target=target,
                             horizon=horizon, effort=effort, through_body=through_body,
-                            limit_weight=limit_weight, settle=settle, overshoot=overshoot)
+                            limit_weight=limit_weight, settle=settle, overshoot=overshoot,
+                            corner=max(rolls) if corner and max(rolls) > 0 else None)
     return best, cost_of(best)
 
 
@@ -724,7 +777,9 @@ def tune_schedule(
         Speed [m/s] above which only straight running (``rolls`` 0) is an operating point.
     options
         Passed to the cost (``target``, ``horizon``, ``effort``, ``margin``,
-        ``through_body``, ``limit_weight``, ``settle``, ``overshoot``: module docstring).
+        ``through_body``, ``limit_weight``, ``settle``, ``overshoot``: module docstring), and
+        ``corner`` (default True: where a steady turn is an operating point, the set-point
+        weights are refined on the simulated corner to it, :func:`setpoint_weights`).
     """
     speeds = np.asarray(speeds, dtype=float)
     base = base or ControlGains()
@@ -738,7 +793,7 @@ def tune_schedule(
     limits = _limits(rd, cl)
     kw = {"target": 0.2, "horizon": 4.0, "effort": 1e-5, "margin": 0.05,
           "through_body": True, "limit_weight": 10.0, "settle": None,
-          "overshoot": None}
+          "overshoot": None, "corner": True}
     kw.update(options)
     count = [0]
     per_speed, costs, worst, secs = [], [], [], []
@@ -757,7 +812,8 @@ def tune_schedule(
                           starts, count, bar, f"{V:g} m/s ",
                           previous=(float(speeds[len(per_speed) - 1]), per_speed[-1])
                           if midpoints and per_speed else None,
-                          settle=kw["settle"], overshoot=kw["overshoot"])
+                          settle=kw["settle"], overshoot=kw["overshoot"],
+                          corner=kw["corner"])
         w = spectrum(rd, float(V), g, tuple(cl_loops), at, through_body)
         per_speed.append(g)
         costs.append(c)

@@ -2,10 +2,11 @@
 # closed loop stable at every scheduled speed: True; worst real part -0.05001 1/s (max over operating points and activation lags)
 # tuned in 59 s (4032 evaluations)
 # the other loops' gains kept from: python analysis/tune_shipped.py biomechanical linear --speeds 10:80:8 --maxiter 40 --popsize 8 --roll 41 --seed 1
+# set-point weights: python analysis/tune_shipped.py biomechanical linear --setpoint-weights-only --horizon 8 --settle 3 0.025 --overshoot 0.1 (spectrum unchanged; cost: the step cost with them)
 source: motorider tune --schedule (differential evolution, seed 1)
 tuned_for: {model: seed-motorcycle, rider: biomechanical, tyre: linear}
 units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*; speed_kp N m s/m, speed_ki N m/m, speed_*_torque_max
-  N m, speed_brake_front_share 1)
+  N m, speed_brake_front_share and *_setpoint_weight 1)
 gains: {speed_kp: 200.0, speed_ki: 50.0, speed_brake_front_share: 0.7, speed_drive_torque_max: 1000.0,
   speed_brake_torque_max: 2000.0}
 schedule:
@@ -34,6 +35,12 @@ schedule:
     202.08982374712025, 129.0027361032191, 88.56484357713113]
   lateral_kd: [180.33154287601073, 103.86696884528956, -35.631723269366866, -48.456430037581875, -55.93446267806773,
     -47.70460289178408, -31.856804589032507, -26.054793919944586]
+  steer_setpoint_weight: [6.797013370557144e-11, 0.3716151621925683, 0.9996002101082736, 4.071028933340555e-11,
+    4.940678618890672e-09, 0.21005830376749504, 0.13554508256743955, 0.00010630199860933095]
+  lean_setpoint_weight: [0.0003998040955253439, 0.9493479975777315, 0.9996002101082736, 0.6021948501915361,
+    0.927443944463307, 8.142975493511209e-11, 1.8690712233452272e-08, 0.3229963335064031]
+  lateral_setpoint_weight: [0.9996001959024192, 0.6229104366811132, 0.8043228245161733, 0.8018919462425333,
+    0.9996002012737635, 0.6987816601763932, 0.07316687216025686, 0.9993455540617104]
 operating_points:
   rolls_rad: [0.0]
   activation_lags_s: [0.00515, 0.07767]
@@ -41,6 +48,6 @@ operating_points:
 spectrum:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
   max_real_part: [-0.052342, -0.070083, -0.050005, -0.050263, -0.066615, -0.051221, -0.054735, -0.051925]
-  cost: [0.0857026, 0.0295029, 5.34629, 0.129904, 0.10095, 0.050864, 0.0467256, 0.0531343]
+  cost: [7.21996, 0.0255379, 54.1134, 0.108363, 0.431506, 0.135141, 0.241207, 0.635795]
   midpoints: [15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0]
   midpoint_max_real_part: [-0.085307, -0.07513, -0.080921, -0.059045, -0.064474, -0.054908, -0.055582]

@@ -1,11 +1,13 @@
 # python analysis/tune_shipped.py biomechanical rigid --speeds 10:80:8 --maxiter 10 --popsize 5 --roll 41 --seed 1
 # closed loop stable at every scheduled speed: True; worst real part -0.1157 1/s (max over operating points and activation lags)
 # tuned in 567 s (3960 evaluations)
+# set-point weights: python analysis/tune_shipped.py biomechanical rigid --setpoint-weights-only --horizon 8 --settle 3 0.025 --overshoot 0.1 (spectrum unchanged; cost: the step cost with them)
 source: motorider tune --schedule (differential evolution, seed 1)
 tuned_for: {model: seed-motorcycle, rider: biomechanical, tyre: rigid}
-units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*, N m s/m for speed_*)
+units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*; speed_kp N m s/m, speed_ki N m/m, speed_*_torque_max
+  N m, speed_brake_front_share and *_setpoint_weight 1)
 gains: {leg_kp: -164.3148879507761, leg_ki: 10509.683640468977, leg_kd: 133.08487070606435, speed_kp: 200.0,
-  speed_ki: 50.0}
+  speed_ki: 50.0, speed_brake_front_share: 0.7, speed_drive_torque_max: 1000.0, speed_brake_torque_max: 2000.0}
 schedule:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
   steer_kp: [329.27812935919303, 198.6449677283381, 360.8732686443108, 360.8732686443108, 360.8732686443108,
@@ -26,6 +28,12 @@ schedule:
     350.02503551924224, 350.02503551924224, 350.02503551924224]
   lateral_kd: [289.99444894789417, 307.2899269893962, 231.41277313659236, 231.41277313659236, 231.41277313659236,
     231.41277313659236, 231.41277313659236, 231.41277313659236]
+  steer_setpoint_weight: [0.47839794311756606, 0.46859077523481174, 0.6560120443571112, 0.63610878279371,
+    0.6050654424574095, 0.5656268033885673, 0.5193461507505892, 0.4672629359594516]
+  lean_setpoint_weight: [0.9995041154298002, 0.7442965157590266, 0.8189663602669567, 0.8136682261697359,
+    0.7988903062684493, 0.7777381132802358, 0.7517043086161375, 0.7217111505240676]
+  lateral_setpoint_weight: [7.968048604861011e-11, 2.3088830089581312e-12, 0.38868707638045674, 0.3214671835483785,
+    0.2564024509848615, 0.1868289564116588, 0.11632718831178326, 0.05277792038214532]
 operating_points:
   rolls_rad: [0.0, 0.7155849933176751]
   activation_lags_s: [0.00515, 0.07767]
@@ -33,4 +41,4 @@ operating_points:
 spectrum:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
   max_real_part: [-0.259246, -0.262131, -0.11587, -0.115758, -0.115735, -0.115746, -0.115774, -0.115811]
-  cost: [0.112175, 0.0320635, 0.0220303, 0.0223472, 0.0241957, 0.0267282, 0.0297024, 0.0330228]
+  cost: [62.2408, 10.5811, 0.022264, 0.0233515, 0.0256792, 0.0287542, 0.0325358, 0.0371475]

@@ -1,11 +1,13 @@
 # python analysis/tune_shipped.py upper_body rigid --speeds 10:80:8 --maxiter 20 --popsize 10 --roll 41 --seed 1
 # closed loop stable at every scheduled speed: True; worst real part -0.05855 1/s (max over operating points and activation lags)
 # tuned in 43 s (10080 evaluations)
+# set-point weights: python analysis/tune_shipped.py upper_body rigid --setpoint-weights-only --horizon 8 --settle 3 0.025 --overshoot 0.1 (spectrum unchanged; cost: the step cost with them)
 source: motorider tune --schedule (differential evolution, seed 1)
 tuned_for: {model: seed-motorcycle, rider: upper_body, tyre: rigid}
-units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*, N m s/m for speed_*)
-gains: {lateral_kp: 0.0, lateral_ki: 0.0, lateral_kd: 0.0, leg_kp: 0.0, leg_ki: 0.0, leg_kd: 0.0, speed_kp: 200.0,
-  speed_ki: 50.0}
+units: SI (N m/rad, N m/(rad s), N m s/rad; N/m for leg_*; speed_kp N m s/m, speed_ki N m/m, speed_*_torque_max
+  N m, speed_brake_front_share and *_setpoint_weight 1)
+gains: {lateral_kp: 0.0, lateral_ki: 0.0, lateral_kd: 0.0, leg_kp: 0.0, leg_ki: 0.0, leg_kd: 0.0, lateral_setpoint_weight: 1.0,
+  speed_kp: 200.0, speed_ki: 50.0, speed_brake_front_share: 0.7, speed_drive_torque_max: 1000.0, speed_brake_torque_max: 2000.0}
 schedule:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
   steer_kp: [293.4282608117054, 231.26818245871402, 264.56259852634537, 346.6650272548002, 346.6650272548002,
@@ -20,6 +22,10 @@ schedule:
     11.678156290680697, 11.678156290680697, 11.678156290680697]
   lean_kd: [-8.971661212650417, -13.286994359191006, 0.23872849088646397, -4.246303470733903, -4.246303470733903,
     -4.246303470733903, -4.246303470733903, -4.246303470733903]
+  steer_setpoint_weight: [0.90568115600713, 0.9715521759341111, 0.9869768647743011, 0.998312139493777,
+    0.9999345306020291, 0.9999331517352167, 0.9998707074900105, 0.9999270296467831]
+  lean_setpoint_weight: [0.9982034040701434, 0.8248124475819524, 0.9436184795913288, 0.9952027146095095,
+    0.9935442589714067, 0.9935707579390309, 0.9944768957067998, 0.9936844667116633]
 operating_points:
   rolls_rad: [0.0, 0.7155849933176751]
   activation_lags_s: [0.00515, 0.07767]
@@ -27,6 +33,6 @@ operating_points:
 spectrum:
   speeds: [10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
   max_real_part: [-0.190989, -0.259992, -0.166738, -0.058546, -0.058562, -0.058612, -0.058677, -0.058751]
-  cost: [0.0113664, 0.00747146, 0.00682054, 0.00745746, 0.00831291, 0.00932165, 0.0103864, 0.0114755]
+  cost: [0.208625, 0.369244, 0.0068021, 0.00748766, 0.00835637, 0.00936707, 0.010435, 0.0115307]
   midpoints: [15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0]
   midpoint_max_real_part: [-0.221944, -0.211445, -0.105107, -0.058691, -0.058707, -0.058753, -0.058816]
