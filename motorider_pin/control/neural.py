@@ -103,6 +103,9 @@ class NeuralOutput:
         Tendon forces [N], shape (n_muscles,).
     capacity : tuple of float
         ``(min, max)`` torque the group could deliver at full/minimum activations now [N m].
+    joint_torques : ndarray or None
+        ``tau_j = sum_i r_ij F_T,i`` on the group's joints [N m], shape (joints,) (one
+        joint: ``[delivered_torque]``); None in ``ideal_torque`` mode.
     """
 
     state_derivative: np.ndarray
@@ -112,6 +115,7 @@ class NeuralOutput:
     activation: np.ndarray
     tendon_force: np.ndarray
     capacity: tuple[float, float]
+    joint_torques: np.ndarray | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -185,29 +189,37 @@ class NeuralCommand:
         return a, (x[n:] if self.tendon == "elastic" else None)
 
     def _muscle_terms(
-        self, a: np.ndarray, lm: np.ndarray | None, q: float, qdot: float
+        self, a: np.ndarray, lm: np.ndarray | None, q, qdot, weights=None
     ) -> tuple[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray]:
-        """Active gains G [N m], passive torque P [N m], tendon forces [N], r [m], dl_M/dt."""
+        """Active gains G [N m], passive torque P [N m], tendon forces [N], the moment arms
+        ``R_i = r_i . w`` on the demand's coordinate [m] (``r_i`` on the group's joints
+        ``q`` for a multi-joint group, weighted by ``weights`` = ``dq/d(coordinate)``),
+        dl_M/dt, and the per-joint moment arms ``r`` (n, joints)."""
         n = self.n_muscles
-        G, Pi, F, r, vel = (np.zeros(n) for _ in range(5))
+        qdot_v = np.atleast_1d(np.asarray(qdot, dtype=float))
+        w = np.ones(qdot_v.size) if weights is None else np.asarray(weights, dtype=float)
+        G, Pi, F, R, vel = (np.zeros(n) for _ in range(5))
+        r = np.zeros((n, qdot_v.size))
         for k, act in enumerate(self.group.actuators):
             length, r[k] = act.path.length_and_moment_arm(q)
+            R[k] = float(r[k] @ w)
             F0 = act.muscle.max_isometric_force
             if lm is None:
-                st = rigid_tendon_state(act.muscle, float(a[k]), length, -r[k] * qdot,
-                                        act.curves)
+                st = rigid_tendon_state(act.muscle, float(a[k]), length,
+                                        -float(r[k] @ qdot_v), act.curves)
                 fv = st.force_velocity
             else:
                 vel[k], st = elastic_fiber_velocity(act.muscle, float(a[k]), float(lm[k]),
                                                     length, act.curves)
                 fv = 1.0  # quasi-static allocation gain (exact in steady state)
             cos_a = math.cos(st.pennation_angle)
-            G[k] = r[k] * F0 * st.active_force_length * fv * cos_a
-            Pi[k] = r[k] * F0 * st.passive_force_length * cos_a
+            G[k] = R[k] * F0 * st.active_force_length * fv * cos_a
+            Pi[k] = R[k] * F0 * st.passive_force_length * cos_a
             F[k] = st.tendon_force
-        return G, float(Pi.sum()), F, r, vel
+        return G, float(Pi.sum()), F, R, vel, r
 
-    def derivative(self, state: np.ndarray, demand: float, q: float, qdot: float) -> NeuralOutput:
+    def derivative(self, state: np.ndarray, demand: float, q, qdot,
+                   weights=None) -> NeuralOutput:
         """State derivative and delivered torque for a torque ``demand`` [N m] at ``(q, qdot)``.
 
         Parameters
@@ -216,28 +228,33 @@ class NeuralCommand:
             ``[a_1..a_n]`` or ``[a_1..a_n, l_M,1..l_M,n]`` (see :attr:`state_size`).
         demand : float
             Torque asked for on the group's coordinate [N m].
-        q, qdot : float
-            Coordinate [rad] and its rate [rad/s].
+        q, qdot : float or ndarray
+            Coordinate [rad] and its rate [rad/s]; for a multi-joint group
+            (:attr:`MuscleGroup.joints`), the joint coordinates and rates, shape (joints,).
+        weights : ndarray, optional
+            Multi-joint group: ``dq_j / d(coordinate)`` [rad/rad], shape (joints,), so that
+            the demand is on ``coordinate`` through the muscles' moment arms
+            ``R_i = sum_j r_ij w_j`` (default: all 1).
 
         Returns
         -------
         NeuralOutput
         """
         a, lm = self._split(state)
-        G, P, F, r, vel = self._muscle_terms(a, lm, q, qdot)
+        G, P, F, R, vel, r = self._muscle_terms(a, lm, q, qdot, weights)
         amin = self.activation_dynamics.minimum_activation
         capacity = (float(G @ np.where(G < 0, 1.0, amin)) + P,
                     float(G @ np.where(G > 0, 1.0, amin)) + P)
         if self.mode == "ideal_torque":
             return NeuralOutput(np.zeros(self.state_size), float(demand), float(demand),
-                                a.copy(), a, F, capacity)
+                                a.copy(), a, F, capacity, None)
         u = allocate_activations(G, float(demand) - P, amin)
         dadt = self.activation_dynamics.derivative(a, u)
         dxdt = dadt if lm is None else np.concatenate([dadt, vel])
-        return NeuralOutput(dxdt, float(r @ F), float(demand), u, a, F, capacity)
+        return NeuralOutput(dxdt, float(R @ F), float(demand), u, a, F, capacity, r.T @ F)
 
     def delivered_torque(self, state: np.ndarray, q: float, qdot: float) -> float:
         """Torque the muscles deliver at ``state`` and ``(q, qdot)`` [N m]."""
         a, lm = self._split(state)
-        _, _, F, r, _ = self._muscle_terms(a, lm, q, qdot)
-        return float(r @ F)
+        _, _, F, R, _, _ = self._muscle_terms(a, lm, q, qdot)
+        return float(R @ F)

@@ -67,12 +67,15 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from .muscles import MuscleActuator, MuscleParameters, Thelen2003Curves
-from .paths import JointCrossingPath, Vector, WrapCylinder, rotate, rotation_matrix
+from .paths import (JointCrossingPath, MultiJointPath, Vector, WrapCylinder, rotate,
+                    rotation_matrix)
 
 __all__ = [
+    "BIARTICULAR",
     "MUSCLE_GROUPS",
     "POSTURE",
     "MuscleGroup",
+    "arm_group",
     "elbow_group",
     "hip_lateral_group",
     "leg_group",
@@ -253,6 +256,10 @@ class MuscleGroup:
         Where the numbers come from.
     assumptions : tuple of str
         What had to be assumed or aggregated.
+    joints : tuple of str
+        For muscles crossing several joints (:class:`~.paths.MultiJointPath`): the names of
+        the joint coordinates ``x`` their paths take, in order; empty when every path is on
+        ``coordinate`` alone.
     """
 
     name: str
@@ -261,6 +268,7 @@ class MuscleGroup:
     description: str
     sources: tuple[str, ...] = ()
     assumptions: tuple[str, ...] = ()
+    joints: tuple[str, ...] = ()
 
     @property
     def muscle_names(self) -> tuple[str, ...]:
@@ -538,6 +546,85 @@ def elbow_group(
          f"{shoulder_flexion:.4f} rad fixed (biarticular muscles' shoulder part constant)",
          "shoulder wrap objects ignored; the TRI cylinder's axis taken along the elbow axis",
          "left arm identical to the right (mirror image)"),
+    )
+
+
+#: The Arm26 muscles whose paths start on the thorax/scapula and cross the shoulder too.
+BIARTICULAR = tuple(name for name, pts in _ARM_POINTS.items() if pts[0][0] == "g")
+
+
+def _arm_paths(name: str, elbow_flexion: float, shoulder_elevation: float, elbow: int,
+               shoulder: int, n: int) -> MultiJointPath:
+    """Arm26 path of muscle ``name`` over the coordinates ``x`` (length ``n``): the elbow
+    flexion ``elbow_flexion + x[elbow]`` and, for a muscle starting on the thorax, the
+    shoulder elevation ``shoulder_elevation + x[shoulder]`` [rad] (about ``r_shoulder_elev``,
+    its crossing from the last thorax point to the first humerus point)."""
+    pts = _ARM_POINTS[name]
+    thorax = [np.asarray(p) for body, p in pts if body == "g"]
+    humerus = [np.asarray(p) for body, p in pts if body == "h"]
+    fixed = float(sum(np.linalg.norm(b - a) for seg in (thorax, humerus)
+                      for a, b in itertools.pairwise(seg)))
+    wraps, ulna = _ARM[name][5], _ARM[name][4]
+    crossings = [(elbow, JointCrossingPath(tuple(humerus[-1]), ulna, _ELBOW_CENTER, _ELBOW_AXIS,
+                                           offset=elbow_flexion,
+                                           wrap=_TRI_CYLINDER if wraps else None))]
+    if thorax:
+        crossings.append((shoulder, JointCrossingPath(tuple(thorax[-1]), tuple(humerus[0]),
+                                                      _SHOULDER_CENTER, _SHOULDER_AXIS,
+                                                      offset=shoulder_elevation)))
+    return MultiJointPath(tuple(crossings), n, fixed)
+
+
+def arm_group(
+    sides: tuple[str, ...] = ("left", "right"),
+    elbow_flexion: float = POSTURE["elbow_flexion"][0],
+    shoulder_elevation: float = POSTURE["shoulder_flexion"][0],
+    coordinate: str = "steer",
+    curves: Thelen2003Curves | None = None,
+) -> MuscleGroup:
+    """Arm26's six muscles of each arm, each acting at every joint its path crosses.
+
+    The joint coordinates are, per side in ``sides``, ``elbow_<side>`` (flexion deviation
+    from ``elbow_flexion``) and ``shoulder_<side>_elevation`` (Arm26 ``r_shoulder_elev``
+    deviation from ``shoulder_elevation``, flexion positive) [rad]: :attr:`MuscleGroup.joints`.
+    The paths (:class:`~.paths.MultiJointPath`) give ``l_MT(x)`` and ``r_ij = -dl_i/dx_j``:
+    brachialis and the lateral and medial triceps cross the elbow only; biceps (long,
+    short) and the long triceps cross the shoulder too (:data:`BIARTICULAR`). ``coordinate``
+    names what the group's demand is on (the steer, through the arms' map
+    :class:`~motorider_pin.control.arms.ArmSteering`).
+
+    Parameters
+    ----------
+    sides : tuple of {"left", "right"}
+    elbow_flexion, shoulder_elevation : float
+        Arm26 elbow flexion and shoulder elevation at ``x = 0`` [rad] (both arms alike).
+    coordinate : str
+    curves : Thelen2003Curves, optional
+    """
+    if any(side not in ("right", "left") for side in sides):
+        raise ValueError(f"sides must be 'right' or 'left', not {sides}")
+    curves = curves or Thelen2003Curves()
+    n = 2 * len(sides)
+    acts = []
+    for k, side in enumerate(sides):
+        for name, (F0, lopt, ls, alpha, _, _) in _ARM.items():
+            path = _arm_paths(name, elbow_flexion, shoulder_elevation, 2 * k, 2 * k + 1, n)
+            muscle = MuscleParameters(f"{name}_{side[0]}", F0, lopt, ls, alpha, 10.0, ARM26)
+            acts.append(MuscleActuator(muscle, path, curves))
+    joints = tuple(j for side in sides for j in (f"elbow_{side}", f"shoulder_{side}_elevation"))
+    return MuscleGroup(
+        "arms", coordinate, tuple(acts),
+        "elbow flexors (biceps long/short, brachialis) and extensors (triceps long/lateral/"
+        "medial) of each arm at the elbow, and the biarticular biceps and long triceps at "
+        "the shoulder's elevation too",
+        (ARM26,),
+        (f"elbow flexion {elbow_flexion:.4f} rad and shoulder elevation "
+         f"{shoulder_elevation:.4f} rad at x = 0",
+         "Arm26's one shoulder axis (elevation in its plane); no abduction or rotation "
+         "moment arms, no pure shoulder muscles (Arm26 has none)",
+         "shoulder wrap objects ignored; the TRI cylinder's axis taken along the elbow axis",
+         "left arm identical to the right (mirror image)"),
+        joints,
     )
 
 

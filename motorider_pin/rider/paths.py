@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["JointCrossingPath", "WrapCylinder", "rotate", "rotation_matrix"]
+__all__ = ["JointCrossingPath", "MultiJointPath", "WrapCylinder", "rotate", "rotation_matrix"]
 
 Vector = tuple[float, float, float]
 
@@ -139,6 +139,51 @@ class JointCrossingPath:
     def moment_arm(self, q: float) -> float:
         """``r(q) = -dl/dq = -gain dl/dtheta`` [m per unit of q]."""
         return -self.gain * self._segment(self.joint_angle(q))[1]
+
+
+@dataclass(frozen=True)
+class MultiJointPath:
+    """A muscle path crossing several revolute joints, each served by one coordinate.
+
+    The path's moving segments are independent (each joint moves only its own crossing
+    segment: the segments share no point), so ``l(x) = fixed_length + sum_j seg_j(x_j)`` and
+    the moment arm about coordinate ``j`` is ``r_j = -dl/dx_j`` of its crossing alone.
+
+    Attributes
+    ----------
+    crossings : tuple of (int, JointCrossingPath)
+        Coordinate index and the joint crossing it drives (``fixed_length`` 0 in each).
+    n_coordinates : int
+        Length of the coordinate vector ``x`` [rad].
+    fixed_length : float
+        Length of the path within the bodies (between the crossings) [m].
+    """
+
+    crossings: tuple[tuple[int, JointCrossingPath], ...]
+    n_coordinates: int
+    fixed_length: float = 0.0
+
+    def __post_init__(self) -> None:
+        if any(not 0 <= j < self.n_coordinates for j, _ in self.crossings):
+            raise ValueError("MultiJointPath coordinate index out of range")
+        if any(c.fixed_length != 0.0 for _, c in self.crossings):
+            raise ValueError("MultiJointPath crossings must have fixed_length 0")
+
+    def length_and_moment_arm(self, x) -> tuple[float, np.ndarray]:
+        """``(l_MT(x) [m], r(x) [m/rad], shape (n_coordinates,))``."""
+        length, r = self.fixed_length, np.zeros(self.n_coordinates)
+        for j, c in self.crossings:
+            seg, r[j] = c.length_and_moment_arm(float(x[j]))
+            length += seg
+        return length, r
+
+    def mtu_length(self, x) -> float:
+        """Muscle-tendon length [m] at the coordinates ``x``."""
+        return self.length_and_moment_arm(x)[0]
+
+    def moment_arm(self, x) -> np.ndarray:
+        """``r_j(x) = -dl_MT/dx_j`` [m/rad], shape (n_coordinates,)."""
+        return self.length_and_moment_arm(x)[1]
 
 
 # 3-vector helpers on tuples: the paths are evaluated inside ODE right-hand sides, where
