@@ -70,8 +70,9 @@ from .control.longitudinal import SpeedController
 from .control.loops import LOOPS, active_loops
 from .linear import ReducedDynamics
 from .pelvis import seat_pair_map
-from .rider.groups import MuscleGroup, elbow_group, muscle_group
+from .rider.groups import MuscleGroup, muscle_group
 from .rider.muscles import ActivationDynamics, Thelen2003Curves
+from .rider.paths import MultiJointPath
 from .tyres import law_load, solve_dynamic_loads
 
 __all__ = [
@@ -330,8 +331,16 @@ def _if(c, a, b):
     return ca.if_else(c, a, b)
 
 
-def _path_sx(path, q: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """:meth:`JointCrossingPath.length_and_moment_arm` in SX: ``(l_MT [m], r [m])``."""
+def _path_sx(path, q) -> tuple[ca.SX, ca.SX | list]:
+    """:meth:`JointCrossingPath.length_and_moment_arm` in SX: ``(l_MT [m], r [m])``; for a
+    :class:`~.rider.paths.MultiJointPath`, ``q`` a list of its coordinates and ``r`` a list
+    (one per coordinate)."""
+    if isinstance(path, MultiJointPath):
+        length, r = path.fixed_length, [0.0] * path.n_coordinates
+        for j, crossing in path.crossings:
+            seg, r[j] = _path_sx(crossing, q[j])
+            length = length + seg
+        return length, r
     n = np.asarray(path.axis, dtype=float)
     n = n / np.linalg.norm(n)
     o = np.asarray(path.joint_center, dtype=float)
@@ -398,13 +407,23 @@ def _fv(curves: Thelen2003Curves, v, a):
     return _if(vp <= -1.0, 0.0, _if(vp <= 0.0, short, lng))
 
 
-def _muscle_terms_sx(group: MuscleGroup, a: ca.SX, q: ca.SX, qdot: ca.SX):
+def _muscle_terms_sx(group: MuscleGroup, a: ca.SX, q, qdot, weights=None):
     """Rigid-tendon gains ``G`` [N m], passive torque ``P`` [N m], tendon forces [N] and
-    moment arms [m], as ``NeuralCommand._muscle_terms`` (rigid tendon)."""
-    G, P, Ft, r = [], 0.0, [], []
+    moment arms [m], as ``NeuralCommand._muscle_terms`` (rigid tendon); a multi-joint group
+    (:attr:`MuscleGroup.joints`) takes lists ``q``, ``qdot``, ``weights`` over its joints,
+    its ``r`` then the steer-equivalent ``R_i = sum_j r_ij w_j`` and ``rj`` the per-joint
+    lists (else ``rj`` is ``r``)."""
+    G, P, Ft, r, rj = [], 0.0, [], [], []
     for k, act in enumerate(group.actuators):
         mus, cur = act.muscle, act.curves
         length, rk = _path_sx(act.path, q)
+        if group.joints:
+            rj.append(rk)
+            lengthening = -sum(rk[j] * qdot[j] for j in range(len(rk)))
+            rk = sum(rk[j] * weights[j] for j in range(len(rk)))
+        else:
+            rj.append(rk)
+            lengthening = -rk * qdot
         F0, lopt, h = mus.max_isometric_force, mus.optimal_fiber_length, mus.pennation_height
         l_min = mus.minimum_fiber_length(cur)
         cos_min = math.sqrt(max(1.0 - (h / l_min) ** 2, 0.0))
@@ -413,7 +432,7 @@ def _muscle_terms_sx(group: MuscleGroup, a: ca.SX, q: ca.SX, qdot: ca.SX):
         lm = ca.sqrt(along * along + h * h)
         cos_a = along / lm
         ln = lm / lopt
-        vn = (-rk * qdot) * cos_a / (mus.max_contraction_velocity * lopt)
+        vn = lengthening * cos_a / (mus.max_contraction_velocity * lopt)
         fl, fpe, fv = _fl(cur, ln), _fpe(cur, ln), _fv(cur, vn, a[k])
         force = F0 * (a[k] * fl * fv + fpe) * cos_a
         fl_min = float(cur.active_force_length(l_min / lopt))
@@ -421,7 +440,7 @@ def _muscle_terms_sx(group: MuscleGroup, a: ca.SX, q: ca.SX, qdot: ca.SX):
         P = P + _if(slack, 0.0, rk * F0 * fpe * cos_a)
         Ft.append(_if(slack, 0.0, force))
         r.append(rk)
-    return G, P, Ft, r
+    return G, P, Ft, r, rj
 
 
 def allocate_activations_sx(G: Sequence, target, amin: float) -> list:
@@ -469,7 +488,7 @@ class _Channel:
 
     coordinate: str
     group: MuscleGroup | None  # None: the loop's demand as an ideal torque, no state
-    direction: np.ndarray
+    direction: np.ndarray  # (nv,), or (nv, joints) for a multi-joint group
 
 
 @dataclass(frozen=True)
@@ -482,7 +501,7 @@ class _Loop:
     setpoint_weight: float  # b in kp (b r - y) [-]
     channels: tuple[_Channel, ...]
     muscle: bool  # False: the groups' activations are states with zero rate (ideal mode)
-    arms: ArmSteering | None = None  # steer demand -> elbow torques by the virtual-work map
+    arms: ArmSteering | None = None  # steer demand -> the arm muscles (steer-equivalent)
 
     @property
     def group(self) -> MuscleGroup | None:
@@ -516,11 +535,9 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
         steer_arms = None
         if loop.muscle_group is None or not maneuver.controlled:
             channels = (_Channel(coord, None, _unit(veh, coord)),)
-        elif loop.name == "steer" and arms is not None:
+        elif loop.name == "steer" and arms is not None:  # one channel: both arms' muscles
             steer_arms = arms
-            channels = tuple(
-                _Channel(e, elbow_group(side, arms.elbow_flexion(side)), _unit(veh, e))
-                for side, e in zip(arms.sides, arms.elbows, strict=True))
+            channels = (_Channel("arms", arms.group, arms.C.T),)
         else:
             direction = (arm_dir if loop.name == "steer" and arm_dir is not None
                          else _unit(veh, coord))
@@ -531,12 +548,12 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
     return out
 
 
-def elbow_gains_sx(rd: ReducedDynamics, arms: ArmSteering, q: ca.SX) -> ca.SX:
-    """:meth:`ArmSteering.elbow_gains` in SX: ``s_e = dq_elbow,e / d delta`` at ``q``."""
+def joint_gains_sx(rd: ReducedDynamics, arms: ArmSteering, q: ca.SX) -> ca.SX:
+    """:meth:`ArmSteering.joint_gains` in SX: ``s_j = dx_j / d delta`` at ``q``."""
     veh = rd.vehicle
     e_steer = np.zeros(len(rd.ind_v))
     e_steer[veh.independent_speeds.index("steer")] = 1.0
-    return speeds_sx(rd, q, ca.SX(ca.DM(e_steer)))[0][list(arms.elbow_idx)]
+    return ca.mtimes(ca.DM(arms.C), speeds_sx(rd, q, ca.SX(ca.DM(e_steer)))[0])
 
 
 def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v, I, m):
@@ -576,39 +593,41 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
             sig[f"{lp.name}_delivered"] = demand
             torques.append(demand)
             continue
-        if lp.arms is not None:  # steer demand -> elbow torques (least squares)
-            s = elbow_gains_sx(rd, lp.arms, q)
-            targets = [demand * s[i] / ca.dot(s, s) for i in range(s.numel())]
-            weights = [s[i] for i in range(s.numel())]
-        else:
-            targets, weights = [demand], [1.0]
         delivered, acts, excs = 0.0, [], []
-        for ch, target, w in zip(lp.channels, targets, weights, strict=True):
+        for ch in lp.channels:
             nm = len(ch.group.actuators)
             x = m[off : off + nm]
             off += nm
-            qe, ve = q[idx[ch.coordinate]], v[idx[ch.coordinate]]
+            if lp.arms is not None:  # the arm joints' coordinates and the steer map
+                C = ca.DM(lp.arms.C)
+                qx = ca.mtimes(C, q - ca.DM(rd.vehicle.q0))
+                vx = ca.mtimes(C, v)
+                s = joint_gains_sx(rd, lp.arms, q)
+                nj = qx.numel()
+                qe, ve, w = ([y[j] for j in range(nj)] for y in (qx, vx, s))
+            else:
+                qe, ve, w = q[idx[ch.coordinate]], v[idx[ch.coordinate]], None
             a = [ca.fmin(ca.fmax(x[i], amin), 1.0) for i in range(nm)]
             if lp.muscle:
-                G, P, Ft, r = _muscle_terms_sx(ch.group, a, qe, ve)
-                u_ex = allocate_activations_sx(G, target - P, amin)
+                G, P, Ft, r, rj = _muscle_terms_sx(ch.group, a, qe, ve, w)
+                u_ex = allocate_activations_sx(G, demand - P, amin)
                 m_dots += [_activation_rate(ad, a[i], u_ex[i]) for i in range(nm)]
                 torque = sum(r[i] * Ft[i] for i in range(nm))
             else:
                 u_ex = a
                 m_dots += [0.0 * x[i] for i in range(nm)]
-                torque = target
-            torques.append(torque)
-            delivered = delivered + w * torque  # steer-equivalent (virtual work)
+                torque = demand
+            if lp.arms is not None:  # generalised forces on every joint crossed
+                joint = [sum(rj[i][j] * Ft[i] for i in range(nm)) for j in range(nj)]
+                torques += joint
+                sig.update(lp.arms.signals(joint, a))
+            else:
+                torques.append(torque)
+            delivered = delivered + torque
             acts += a
             excs += u_ex
             for mu, a_i, u_i in zip(ch.group.muscle_names, a, u_ex, strict=True):
                 sig[f"activation_{mu}"], sig[f"excitation_{mu}"] = a_i, u_i
-            if len(lp.channels) > 1:
-                sig[f"{ch.coordinate}_demand"], sig[f"{ch.coordinate}_delivered"] = (target,
-                                                                                     torque)
-                sig[f"{ch.coordinate}_activation_mean"] = sum(a) / nm
-                sig[f"{ch.coordinate}_excitation_max"] = _max(u_ex)
         sig[f"{lp.name}_activation_mean"] = sum(acts) / len(acts)
         sig[f"{lp.name}_excitation_max"] = _max(excs)
         sig[f"{lp.name}_delivered"] = delivered

@@ -73,7 +73,7 @@ from .control.pid import PID
 from .dynamics import mechanical_energy
 from .linear import ReducedDynamics
 from .pelvis import seat_pair_map
-from .rider.groups import elbow_group, muscle_group
+from .rider.groups import muscle_group
 from .run import SimulationResult
 
 __all__ = [
@@ -757,9 +757,8 @@ def simulate(
     commands: dict[str, list[tuple[str, NeuralCommand]]] = {}  # loop -> [(coordinate, cmd)]
 
     def loop_commands(loop: str, coord: str, mode: str) -> list[tuple[str, NeuralCommand]]:
-        if loop == "steer" and arms is not None:
-            return [(e, NeuralCommand(elbow_group(side, arms.elbow_flexion(side)), mode=mode))
-                    for side, e in zip(arms.sides, arms.elbows, strict=True)]
+        if loop == "steer" and arms is not None:  # one channel: both arms' muscles
+            return [("arms", arms.command(mode))]
         return [(coord, NeuralCommand(muscle_group(group_of[loop], coordinate=coord),
                                       mode=mode))]
 
@@ -824,39 +823,40 @@ def simulate(
                 sig[f"{loop}_delivered"] = demand
                 continue
             cmds, state = commands[loop], m[offs[k] : offs[k + 1]]
-            if loop == "steer" and arms is not None:  # steer demand -> elbow torques
-                targets, gain = arms.elbow_torques(q, demand)
-            else:
-                targets, gain = np.array([demand]), np.ones(1)
+            through_arms = loop == "steer" and arms is not None
             delivered, start, acts, excs = 0.0, 0, [], []
-            for (c, cmd), target, g in zip(cmds, targets, gain, strict=True):
+            for c, cmd in cmds:
                 x = state[start : start + cmd.state_size]
                 start += cmd.state_size
+                if through_arms:  # the arm joints' coordinates and the steer map
+                    qc, vc = arms.joint_state(q, v)
+                    w = arms.joint_gains(q)
+                else:
+                    qc, vc, w = q[idx[c]], v[idx[c]], None
                 if (loop, c) in open_loop:  # recorded EMG drives the group; no demand
                     u_emg = np.asarray(emg.excitation_at(t)).ravel()[open_loop[loop, c]]
                     a = cmd.activation_dynamics.clamp(x)
                     m_dots.append(cmd.activation_dynamics.derivative(a, u_emg))
-                    torque = cmd.delivered_torque(x, q[idx[c]], v[idx[c]])
+                    out = cmd.derivative(x, 0.0, qc, vc, w)
                     activation, excitation = a, u_emg
                 else:
-                    out = cmd.derivative(x, target, q[idx[c]], v[idx[c]])
-                    torque, activation, excitation = (out.delivered_torque, out.activation,
-                                                      out.excitation)
+                    out = cmd.derivative(x, demand, qc, vc, w)
+                    activation, excitation = out.activation, out.excitation
                     m_dots.append(out.state_derivative)
-                if arm_dir is not None and loop == "steer":
+                torque = out.delivered_torque  # steer-equivalent through the arms
+                if through_arms:  # at every joint the muscles cross
+                    tau += arms.C.T @ out.joint_torques
+                    sig.update(arms.signals(out.joint_torques, activation))
+                elif arm_dir is not None and loop == "steer":
                     tau += torque * arm_dir  # the arms turn the bars, reacting on the body
                 else:
                     tau[idx[c]] += torque
-                delivered += g * torque  # steer-equivalent (virtual work) of arm torques
+                delivered += torque
                 acts.append(activation)
                 excs.append(excitation)
                 for mu, a_i, u_i in zip(cmd.group.muscle_names, activation, excitation,
                                         strict=True):
                     sig[f"activation_{mu}"], sig[f"excitation_{mu}"] = a_i, u_i
-                if len(cmds) > 1:
-                    sig[f"{c}_demand"], sig[f"{c}_delivered"] = float(target), torque
-                    sig[f"{c}_activation_mean"] = float(np.mean(activation))
-                    sig[f"{c}_excitation_max"] = float(np.max(excitation))
             sig[f"{loop}_activation_mean"] = float(np.mean(np.concatenate(acts)))
             sig[f"{loop}_excitation_max"] = float(np.max(np.concatenate(excs)))
             sig[f"{loop}_delivered"] = delivered

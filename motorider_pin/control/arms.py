@@ -243,6 +243,19 @@ class ArmSteering:
         model's coordinates (``C^T tau_x``), shape (nv,)."""
         return self.C.T @ out.joint_torques
 
+    def signals(self, joint_torques, activation) -> dict:
+        """Per arm: ``elbow_<side>_delivered`` (elbow torque, flexion positive) and
+        ``shoulder_<side>_elevation_torque`` (moment about Arm26's elevation axis, flexion
+        positive) [N m], and ``arm_<side>_activation_mean`` (that arm's muscles) [-]; NumPy
+        or CasADi entries."""
+        out, k = {}, len(self.group.actuators) // len(self.sides)
+        for i, side in enumerate(self.sides):
+            out[f"elbow_{side}_delivered"] = joint_torques[2 * i]
+            out[f"shoulder_{side}_elevation_torque"] = joint_torques[2 * i + 1]
+            out[f"arm_{side}_activation_mean"] = sum(activation[i * k + j]
+                                                       for j in range(k)) / k
+        return out
+
     def handlebar_torque(self, q: np.ndarray, lam: np.ndarray) -> float:
         """Moment about the steer axis of the hands' forces on the handlebar [N m], from the
         constraint reactions ``lam`` (:attr:`ReducedDynamics.reactions`) at ``q``."""
