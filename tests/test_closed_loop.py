@@ -164,7 +164,8 @@ def test_sparse_schur_complement_equals_dense_algebra(rng):
 
 def test_force_map_follows_the_python_actuators():
     """Where the loops' torques act: the biomechanical rider's steer loop on the two elbows
-    (nothing at the steer joint), the upper-body rider's along its arm spring direction."""
+    and the two shoulders' elevations (nothing at the steer joint), the upper-body rider's
+    along its arm spring direction."""
     from motorider_pin.control.arms import arm_element
 
     m = MANEUVERS["corner"]()
@@ -173,12 +174,16 @@ def test_force_map_follows_the_python_actuators():
     loops = closed_loop._loops(rd, m, rigid_rolling_gains("biomechanical"), True)
     B = closed_loop.force_map(rd, loops)
     steer = next(lp for lp in loops if lp.name == "steer")
-    assert [ch.coordinate for ch in steer.channels] == ["elbow_left", "elbow_right"]
-    assert steer.arms is not None and B.shape == (veh.nv, 5)  # 2 elbows, lean, lateral, leg
+    assert [ch.coordinate for ch in steer.channels] == ["arms"]
+    # 2 elbows, 2 shoulder elevations, lean, lateral, leg
+    assert steer.arms is not None and B.shape == (veh.nv, 7)
     assert not B[veh.index("steer")].any()
-    assert B[veh.index("elbow_left"), 0] == B[veh.index("elbow_right"), 1] == 1.0
+    assert B[veh.index("elbow_left"), 0] == B[veh.index("elbow_right"), 2] == 1.0
+    for k, side in ((1, "left"), (3, "right")):
+        np.testing.assert_array_equal(B[veh.indices(steer.arms.shoulders[side]), k],
+                                      steer.arms.elevation_coefficients(side))
     leg = next(lp for lp in loops if lp.name == "leg")  # the hip muscles on the pelvis slide
-    assert leg.group.name == "leg" and leg.muscle and B[veh.index("pelvis_y"), 4] == 1.0
+    assert leg.group.name == "leg" and leg.muscle and B[veh.index("pelvis_y"), 6] == 1.0
     rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="upper_body"))
     loops = closed_loop._loops(rd, m, rigid_rolling_gains("upper_body"), True)
     np.testing.assert_array_equal(closed_loop.force_map(rd, loops)[:, 0],
@@ -231,7 +236,8 @@ def test_compiled_trajectory_equals_python_rigid_rider(rider):
 
 def test_compiled_trajectory_equals_python_biomechanical():
     """The biomechanical rider through its muscles, a roll ramp from t = 0 (0.15 s): the
-    steer loop through the elbows, every signal of the Python loop (per elbow, per muscle,
+    steer loop through the elbows and shoulders, every signal of the Python loop (per arm
+    joint, per muscle,
     the handlebar torque from the grips' closure reactions), no torque at the steer joint."""
     rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="biomechanical"))
     gains = rigid_rolling_gains("biomechanical")
@@ -247,6 +253,7 @@ def test_compiled_trajectory_equals_python_biomechanical():
     assert np.all(a.tau[:, rd.vehicle.index("steer")] == 0.0)
     assert set(a.signals) == set(b.signals) | {"rhs_evaluations"}
     assert "elbow_left_delivered" in a.signals and "activation_BIClong_r" in a.signals
+    assert np.abs(b.signals["shoulder_right_elevation_torque"]).max() > 0.1
     for key in b.signals:
         np.testing.assert_allclose(a.signals[key], b.signals[key], rtol=1e-5, atol=1e-4,
                                    err_msg=key)

@@ -63,7 +63,8 @@ from ..linear import ReducedDynamics
 from ..rider.groups import _ELBOW_CENTER, _SHOULDER_AXIS, arm_group
 from .neural import NeuralCommand
 
-__all__ = ["ArmSteering", "arm_element", "equilibrium_configuration", "steer_direction"]
+__all__ = ["ArmSteering", "arm_element", "arm_steering", "equilibrium_configuration",
+           "steer_direction"]
 
 
 @dataclass(eq=False)
@@ -281,10 +282,7 @@ def steer_direction(rd: ReducedDynamics, q: np.ndarray) -> np.ndarray:
     veh = rd.vehicle
     d = np.zeros(veh.nv)
     if veh.closures:
-        arms = _ARMS.get(rd)
-        if arms is None:
-            arms = _ARMS.setdefault(rd, ArmSteering(rd))
-        return arms.direction(q)
+        return arm_steering(rd).direction(q)
     element = arm_element(veh)
     if element is not None:
         return element
@@ -294,6 +292,12 @@ def steer_direction(rd: ReducedDynamics, q: np.ndarray) -> np.ndarray:
 
 #: One map per model (a CasADi function each).
 _ARMS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def arm_steering(rd: ReducedDynamics) -> ArmSteering:
+    """The model's :class:`ArmSteering`, built once per model."""
+    arms = _ARMS.get(rd)
+    return arms if arms is not None else _ARMS.setdefault(rd, ArmSteering(rd))
 
 
 def arm_element(vehicle) -> np.ndarray | None:

@@ -57,7 +57,7 @@ from tqdm import tqdm
 from ..linear import ReducedDynamics
 from ..rider.muscles import ActivationDynamics
 from ..simulate import ControlGains
-from .arms import ArmSteering, equilibrium_configuration, steer_direction
+from .arms import arm_steering, equilibrium_configuration, steer_direction
 from .loops import LOOPS, active_loops
 
 __all__ = [
@@ -165,9 +165,10 @@ def loop_capacity(rd: ReducedDynamics, loop: str, coord: str,
                   q: np.ndarray | None = None) -> tuple[float, float]:
     """``(min, max)`` demand the loop's muscle group can deliver at rest (full activation of
     the agonists), in the loop's own units (N m; N for the leg force): for steering through
-    the hands, the steer-equivalent torque at which the first elbow saturates.
+    the hands, the steer-equivalent torque at which the first arm muscle saturates
+    (:meth:`~motorider_pin.control.arms.ArmSteering.capacity`).
     ``(-inf, inf)`` for a loop without muscles."""
-    from ..rider.groups import elbow_group, muscle_group
+    from ..rider.groups import muscle_group
     from .neural import NeuralCommand
 
     group = LOOPS[loop].muscle_group
@@ -180,17 +181,8 @@ def loop_capacity(rd: ReducedDynamics, loop: str, coord: str,
         return cmd.derivative(cmd.initial_state(0.0), 0.0, 0.0, 0.0).capacity
 
     if loop == "steer" and veh.closures:
-        arms = ArmSteering(rd)
         q = equilibrium_configuration(rd, 1.0) if q is None else q
-        per_unit, _ = arms.elbow_torques(q, 1.0)
-        hi, lo = math.inf, -math.inf
-        for side, t in zip(arms.sides, per_unit, strict=True):
-            c_lo, c_hi = cap(elbow_group(side, arms.elbow_flexion(side)))
-            if t > 0:
-                hi, lo = min(hi, c_hi / t), max(lo, c_lo / t)
-            elif t < 0:
-                hi, lo = min(hi, c_lo / t), max(lo, c_hi / t)
-        return (lo, hi)
+        return arm_steering(rd).capacity(q)
     return cap(muscle_group(group, coordinate=coord))
 
 
@@ -206,8 +198,10 @@ def closed_loop(
     """Closed-loop state matrix, reference input matrix and output maps at ``speed``.
 
     With ``through_body`` (as :func:`motorider_pin.simulate.simulate` with its default
-    ``neural=True``) the steer loop's input is the body's: the elbow torques of the arms'
-    virtual-work map with hands on the grips, the massless arms' spring direction otherwise
+    ``neural=True``) the steer loop's input is the body's: the arm muscles' joint torques
+    (elbows and shoulders) per N m of steer-equivalent demand with hands on the grips
+    (:meth:`~motorider_pin.control.arms.ArmSteering.direction`), the massless arms' spring
+    direction otherwise
     (:func:`motorider_pin.control.arms.steer_direction`, at the operating point's
     configuration); else an ideal torque at the steer joint.
 
