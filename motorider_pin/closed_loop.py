@@ -17,14 +17,16 @@ expression, composed into one right-hand side ``dz/dt = f(t, z)``:
   :class:`~motorider_pin.control.neural.NeuralCommand` does) and the longitudinal speed
   controller (drive and brakes) on the manoeuvre's speed reference, on the
   loop table (:data:`~motorider_pin.control.loops.LOOPS`) with simulate.py's actuators:
-  with hands on the grips the steer demand is split into the two elbows' torques by the
-  virtual-work map ``s_e(q)`` of :class:`~motorider_pin.control.arms.ArmSteering`
-  (evaluated at the current state, in SX) and delivered by each arm's elbow muscles;
+  with hands on the grips the steer demand is allocated to both arms' twelve muscles on
+  their steer-equivalent moment arms ``R_i = sum_j r_ij s_j(q)`` of
+  :class:`~motorider_pin.control.arms.ArmSteering` (the closures' steer map evaluated at
+  the current state, in SX), whose tendon forces act on the elbows and the shoulders;
   massless arms act along their spring direction. It returns one torque per actuator
-  channel (per loop, per elbow for the steer loop through the arms); a constant
-  generalised-force map (``force_map``, n x channels) says where each acts;
+  channel (per loop; per arm joint, elbow and shoulder elevation, for the steer loop
+  through the arms); a constant generalised-force map (``force_map``, n x channels) says
+  where each acts;
 * the manoeuvre's roll and speed references and disturbance, traced with a symbolic time;
-* the recorded signals, with the Python path's names (per loop, per elbow, per muscle),
+* the recorded signals, with the Python path's names (per loop, per arm, per muscle),
   and the handlebar torque from the hand closures' reactions of the plant graph.
 
 CVODES (BDF) integrates it with Newton's method on the exact derivatives of ``f``
@@ -522,8 +524,8 @@ def _unit(veh, coordinate: str) -> np.ndarray:
 
 def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
     """The loops simulate.py builds, from the loop table (:data:`~.control.loops.LOOPS`),
-    with the same actuators: with ``neural`` and hands on the grips, the steer loop's two
-    elbow groups (:class:`~.control.arms.ArmSteering`); with ``neural`` and massless arms,
+    with the same actuators: with ``neural`` and hands on the grips, the steer loop's arm
+    muscles on the elbows and shoulders, one channel (:class:`~.control.arms.ArmSteering`); with ``neural`` and massless arms,
     the steer group acting along the arms' spring direction (:func:`~.control.arms.
     arm_element`); otherwise each loop's group (or ideal torque) on its coordinate."""
     veh = rd.vehicle
@@ -561,7 +563,7 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
 
     Returns ``(torques, longitudinal, dI, m_dot, signals)``: one torque per actuator channel
     of the loops, in loop order [N m or N] (one per loop, except the steer loop through the
-    arms: one per elbow), acting through :func:`force_map`; the drive and brake torques on
+    arms: one per arm joint, ``x`` of :class:`ArmSteering`), acting through :func:`force_map`; the drive and brake torques on
     the wheel joints (nv,) [N m]; integral rates; muscle state rates [1/s]; and the
     recorded signals (name -> SX scalar, the names of the Python path).
     """
@@ -664,9 +666,10 @@ def _max(xs):
 
 def force_map(rd: ReducedDynamics, loops: list[_Loop]) -> np.ndarray:
     """Where each actuator channel's torque acts (the columns follow :func:`controller_sx`'s
-    torques): a unit vector on its coordinate (the elbows for the steer loop through the
-    arms), or the massless arms' spring direction for their steer torque; shape
-    (nv, channels). Constant: a state-dependent steer-to-elbow split is in the controller."""
+    torques): a unit vector on its coordinate, ``C^T`` of :class:`ArmSteering` for the
+    steer loop through the arms (elbows and shoulder elevations), or the massless arms'
+    spring direction for their steer torque; shape (nv, channels). Constant: the
+    state-dependent steer map is in the controller."""
     return np.column_stack([ch.direction for lp in loops for ch in lp.channels])
 
 

@@ -29,10 +29,12 @@ steer, lean, lateral and leg demands go through muscle groups of :mod:`motorider
 (:class:`~motorider_pin.control.neural.NeuralCommand`: allocation to excitations, activation
 lag, force limits) and act through the body:
 
-* hands on the grips (biomechanical rider): the steer demand becomes elbow torques by the
-  virtual-work map of :class:`~motorider_pin.control.arms.ArmSteering`, produced by each
-  arm's elbow muscles; no torque acts at the steer joint, the handlebar torque comes
-  through the closures (signal ``handlebar_torque``, from the reactions);
+* hands on the grips (biomechanical rider): the steer demand becomes excitations of both
+  arms' muscles, allocated on their steer-equivalent moment arms
+  (:class:`~motorider_pin.control.arms.ArmSteering`); their tendon forces act on the elbows
+  and, for the biarticular ones, the shoulders; no torque acts at the steer joint, the
+  handlebar torque comes through the closures (signal ``handlebar_torque``, from the
+  reactions);
 * massless arms (upper-body, rigid rider): the arms' torque acts like their spring-damper
   (:func:`~motorider_pin.control.arms.arm_element`), reacting on the upper body or on the
   rear frame that carries the rider;
@@ -750,8 +752,8 @@ def simulate(
     }
     group_of = {k: v.muscle_group for k, v in LOOPS.items() if v.muscle_group}
     # Steering through the body (neural=True): with hands on the grips, the steer demand is
-    # mapped to elbow torques (virtual work) and the handlebar torque comes through the
-    # closures; with massless arms (upper body), the arms' torque acts like their spring.
+    # allocated to the arm muscles (elbows and shoulders) and the handlebar torque comes
+    # through the closures; with massless arms (upper body), the arms' torque acts like their spring.
     arms = ArmSteering(rd) if neural and veh.closures else None
     arm_dir = arm_element(veh) if neural and arms is None else None
     commands: dict[str, list[tuple[str, NeuralCommand]]] = {}  # loop -> [(coordinate, cmd)]

@@ -517,9 +517,9 @@ def elbow_group(
 
     The rider's own elbow coordinate (biomechanical rider, ``elbow_<side>``; positive =
     flexion, its axis being ``(E - S) x (G - E)``) is the deviation from the design posture,
-    so the Arm26 flexion is ``elbow_flexion + q`` [rad]. The steer demand reaches these
-    muscles through the arms' kinematics (:mod:`motorider_pin.simulate`), not through an
-    assumed steer-to-elbow ratio as in :func:`steer_group`.
+    so the Arm26 flexion is ``elbow_flexion + q`` [rad], the shoulder held fixed. The
+    simulation steers with :func:`arm_group` instead, whose biarticular muscles also act at
+    the shoulder.
 
     Parameters
     ----------
