@@ -525,9 +525,10 @@ def _unit(veh, coordinate: str) -> np.ndarray:
 def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
     """The loops simulate.py builds, from the loop table (:data:`~.control.loops.LOOPS`),
     with the same actuators: with ``neural`` and hands on the grips, the steer loop's arm
-    muscles on the elbows and shoulders, one channel (:class:`~.control.arms.ArmSteering`); with ``neural`` and massless arms,
-    the steer group acting along the arms' spring direction (:func:`~.control.arms.
-    arm_element`); otherwise each loop's group (or ideal torque) on its coordinate."""
+    muscles on the elbows and shoulders, one channel (:class:`~.control.arms.ArmSteering`);
+    with ``neural`` and massless arms, the steer group acting along the arms' spring
+    direction (:func:`~.control.arms.arm_element`); otherwise each loop's group (or ideal
+    torque) on its coordinate."""
     veh = rd.vehicle
     arms = ArmSteering(rd) if neural and veh.closures else None
     arm_dir = arm_element(veh) if neural and arms is None else None
@@ -563,9 +564,10 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
 
     Returns ``(torques, longitudinal, dI, m_dot, signals)``: one torque per actuator channel
     of the loops, in loop order [N m or N] (one per loop, except the steer loop through the
-    arms: one per arm joint, ``x`` of :class:`ArmSteering`), acting through :func:`force_map`; the drive and brake torques on
-    the wheel joints (nv,) [N m]; integral rates; muscle state rates [1/s]; and the
-    recorded signals (name -> SX scalar, the names of the Python path).
+    arms: one per arm joint, ``x`` of :class:`ArmSteering`), acting through
+    :func:`force_map`; the drive and brake torques on the wheel joints (nv,) [N m]; integral
+    rates; muscle state rates [1/s]; and the recorded signals (name -> SX scalar, the names
+    of the Python path).
     """
     veh = rd.vehicle
     idx = {c: i for i, c in enumerate(veh.q_names)}

@@ -753,7 +753,8 @@ def simulate(
     group_of = {k: v.muscle_group for k, v in LOOPS.items() if v.muscle_group}
     # Steering through the body (neural=True): with hands on the grips, the steer demand is
     # allocated to the arm muscles (elbows and shoulders) and the handlebar torque comes
-    # through the closures; with massless arms (upper body), the arms' torque acts like their spring.
+    # through the closures; with massless arms (upper body), the arms' torque acts like their
+    # spring.
     arms = ArmSteering(rd) if neural and veh.closures else None
     arm_dir = arm_element(veh) if neural and arms is None else None
     commands: dict[str, list[tuple[str, NeuralCommand]]] = {}  # loop -> [(coordinate, cmd)]

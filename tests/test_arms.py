@@ -71,12 +71,12 @@ def test_static_handlebar_torque_through_the_grips_equals_the_demand(bio):
     for demand in (10.0, -37.5):
         out, r, R = _arm_forces(arms, q, demand)
         F = out.tendon_force
-        assert R @ F == pytest.approx(demand, rel=1e-9)  # the allocation meets the demand
+        assert float(R @ F) == pytest.approx(demand, rel=1e-9)  # the allocation meets the demand
         np.testing.assert_allclose(out.joint_torques, r.T @ F, rtol=1e-12)
         tau = arms.C.T @ out.joint_torques
         assert np.abs(tau[[veh.index(f"shoulder_{s}_pitch") for s in arms.sides]]).min() > 0.1
         reduced = dict(zip(veh.independent_speeds, S.T @ tau, strict=True))
-        assert reduced["steer"] == pytest.approx(R @ F, rel=1e-9)
+        assert reduced["steer"] == pytest.approx(float(R @ F), rel=1e-9)
         assert abs(reduced["waist_lean"]) > 0.1 * abs(demand)  # reaction on the trunk
         held = tau.copy()
         held[bio.ind_v] -= S.T @ tau
@@ -84,7 +84,7 @@ def test_static_handlebar_torque_through_the_grips_equals_the_demand(bio):
         np.testing.assert_allclose(ud, ud0, atol=1e-10)  # static: nothing accelerates
         lam = np.asarray(bio.reactions(q, u, held)).ravel()
         bar = arms.handlebar_torque(q, lam) - arms.handlebar_torque(q, lam0)
-        assert bar == pytest.approx(R @ F, rel=1e-9)
+        assert bar == pytest.approx(float(R @ F), rel=1e-9)
 
 
 def test_arm_muscles_moment_arms_at_elbow_and_shoulder():
@@ -150,7 +150,7 @@ def test_shoulder_frames_and_generalised_forces(bio):
         cols = veh.indices(arms.shoulders[side])
         ub, ua = model.getJointId("waist_lean"), model.getJointId(arms.shoulders[side][-1])
 
-        def relative(q):
+        def relative(q, ub=ub, ua=ua):
             pin.forwardKinematics(model, data, q)
             return data.oMi[ub].rotation.T @ data.oMi[ua].rotation
 

@@ -67,8 +67,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from .muscles import MuscleActuator, MuscleParameters, Thelen2003Curves
-from .paths import (JointCrossingPath, MultiJointPath, Vector, WrapCylinder, rotate,
-                    rotation_matrix)
+from .paths import JointCrossingPath, MultiJointPath, Vector, WrapCylinder, rotate, rotation_matrix
 
 __all__ = [
     "BIARTICULAR",
