@@ -178,8 +178,16 @@ def test_shoulder_frames_and_generalised_forces(bio):
     np.testing.assert_allclose(s[:2], -s[2:], rtol=1e-9)  # the arms mirror each other
     _, R = arms.moment_arms(q)
     np.testing.assert_allclose(R[:6], -R[6:], rtol=1e-9)
+    # The capacity: the steer-equivalent torque at which the allocation saturates its first
+    # muscle; the tune's input direction has a unit steer-equivalent torque.
     lo, hi = arms.capacity(q)
     assert lo == pytest.approx(-hi, rel=1e-9) and hi > 10.0
+    for cap in (lo, hi):
+        assert _arm_forces(arms, q, cap)[0].excitation.max() == pytest.approx(1.0, abs=1e-9)
+        assert _arm_forces(arms, q, 0.99 * cap)[0].excitation.max() < 1.0
+    d = arms.direction(q)
+    assert s @ (arms.C @ d) == pytest.approx(1.0, rel=1e-12)
+    assert not d[veh.index("steer")]
 
 
 def test_elbow_group_flexes_with_its_coordinate():
