@@ -419,12 +419,11 @@ def _muscle_terms_sx(group: MuscleGroup, a: ca.SX, q, qdot, weights=None):
     for k, act in enumerate(group.actuators):
         mus, cur = act.muscle, act.curves
         length, rk = _path_sx(act.path, q)
+        rj.append(rk)
         if group.joints:
-            rj.append(rk)
             lengthening = -sum(rk[j] * qdot[j] for j in range(len(rk)))
             rk = sum(rk[j] * weights[j] for j in range(len(rk)))
         else:
-            rj.append(rk)
             lengthening = -rk * qdot
         F0, lopt, h = mus.max_isometric_force, mus.optimal_fiber_length, mus.pennation_height
         l_min = mus.minimum_fiber_length(cur)

@@ -840,7 +840,7 @@ def simulate(
                     u_emg = np.asarray(emg.excitation_at(t)).ravel()[open_loop[loop, c]]
                     a = cmd.activation_dynamics.clamp(x)
                     m_dots.append(cmd.activation_dynamics.derivative(a, u_emg))
-                    out = cmd.derivative(x, 0.0, qc, vc, w)
+                    out = cmd.derivative(x, 0.0, qc, vc, w)  # its forces, not its rates
                     activation, excitation = a, u_emg
                 else:
                     out = cmd.derivative(x, demand, qc, vc, w)

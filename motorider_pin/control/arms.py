@@ -89,11 +89,9 @@ class ArmSteering:
         if not veh.closures:
             raise ValueError("steering through the arms needs hands closed on the grips")
         self.sides = tuple(cl.name.removeprefix("hand_") for cl in veh.closures)
-        self.elbows = tuple(f"elbow_{side}" for side in self.sides)
-        for e in self.elbows:
-            if e not in veh.q_names:
-                raise ValueError(f"the arm has no elbow joint '{e}'")
-        self.elbow_idx = veh.indices(self.elbows)
+        for side in self.sides:
+            if f"elbow_{side}" not in veh.q_names:
+                raise ValueError(f"the arm has no elbow joint 'elbow_{side}'")
         self.steer_idx = veh.index("steer")
         self.shoulders = {side: tuple(f"shoulder_{side}_{a}" for a in ("roll", "pitch", "yaw"))
                           for side in self.sides}
@@ -238,11 +236,6 @@ class ArmSteering:
             d += 0.5 * (r[agonist].T @ (g[agonist] * G[agonist])) / float(G[agonist] @
                                                                         G[agonist])
         return self.C.T @ d
-
-    def joint_torques(self, out, q: np.ndarray) -> np.ndarray:
-        """Generalised forces [N m] of a :class:`NeuralOutput` of :meth:`command` on the
-        model's coordinates (``C^T tau_x``), shape (nv,)."""
-        return self.C.T @ out.joint_torques
 
     def signals(self, joint_torques, activation) -> dict:
         """Per arm: ``elbow_<side>_delivered`` (elbow torque, flexion positive) and

@@ -253,8 +253,9 @@ class NeuralCommand:
         dxdt = dadt if lm is None else np.concatenate([dadt, vel])
         return NeuralOutput(dxdt, float(R @ F), float(demand), u, a, F, capacity, r.T @ F)
 
-    def delivered_torque(self, state: np.ndarray, q: float, qdot: float) -> float:
-        """Torque the muscles deliver at ``state`` and ``(q, qdot)`` [N m]."""
+    def delivered_torque(self, state: np.ndarray, q, qdot, weights=None) -> float:
+        """Torque the muscles deliver at ``state`` and ``(q, qdot)`` [N m] (arguments as
+        :meth:`derivative`)."""
         a, lm = self._split(state)
-        _, _, F, R, _, _ = self._muscle_terms(a, lm, q, qdot)
+        _, _, F, R, _, _ = self._muscle_terms(a, lm, q, qdot, weights)
         return float(R @ F)
