@@ -58,6 +58,7 @@ fitted. The riding posture is an assumption, stated in :data:`POSTURE` and overr
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Callable
@@ -67,7 +68,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from .muscles import MuscleActuator, MuscleParameters, Thelen2003Curves
-from .paths import JointCrossingPath, MultiJointPath, Vector, WrapCylinder, rotate, rotation_matrix
+from .paths import JointCrossingPath, MultiJointPath, Vector, WrapCylinder, rotate
 
 __all__ = [
     "BIARTICULAR",
@@ -489,17 +490,14 @@ def _elbow_actuators(
     curves: Thelen2003Curves,
 ) -> list[MuscleActuator]:
     """Arm26's six elbow muscles of one arm (``r``/``l``) on a coordinate ``q`` with elbow
-    flexion ``elbow_flexion + gain q`` [rad]; the shoulder held at ``shoulder_flexion``."""
-    shoulder = np.asarray(_SHOULDER_CENTER)
-    to_humerus = rotation_matrix(_SHOULDER_AXIS, shoulder_flexion).T
+    flexion ``elbow_flexion + gain q`` [rad]; the shoulder held at ``shoulder_flexion`` (the
+    shoulder crossing of :func:`_arm_paths` a constant length)."""
     out = []
-    for name, (F0, lopt, ls, alpha, ulna, wraps) in _ARM.items():
-        pts = [np.asarray(p) if body == "h" else to_humerus @ (np.asarray(p) - shoulder)
-               for body, p in _ARM_POINTS[name]]
-        fixed = float(sum(np.linalg.norm(b - a) for a, b in itertools.pairwise(pts)))
-        path = JointCrossingPath(tuple(pts[-1]), ulna, _ELBOW_CENTER, _ELBOW_AXIS,
-                                 gain=gain, offset=elbow_flexion, fixed_length=fixed,
-                                 wrap=_TRI_CYLINDER if wraps else None)
+    for name, (F0, lopt, ls, alpha, _, _) in _ARM.items():
+        full = _arm_paths(name, elbow_flexion, shoulder_flexion, 0, 1, 2)
+        (_, elbow), *shoulder = full.crossings
+        fixed = full.fixed_length + sum(c.mtu_length(0.0) for _, c in shoulder)
+        path = dataclasses.replace(elbow, gain=gain, fixed_length=fixed)
         muscle = MuscleParameters(f"{name}_{side}", F0, lopt, ls, alpha, 10.0, ARM26)
         out.append(MuscleActuator(muscle, path, curves))
     return out
