@@ -8,7 +8,7 @@ of its candidates the model has:
 loop         equation  coordinate                       error       muscle group
 ===========  ========  ===============================  ==========  =======================
 ``steer``    Eq. 11    ``steer``                        roll        ``steer``; with hands on
-                                                                    the grips the elbows'
+                                                                    the grips the arms'
                                                                     (:mod:`.arms`)
 ``lean``     Eq. 12    ``rider_lean`` / ``waist_lean``  roll        ``rider_lean``
 ``lateral``  Eq. 10    ``lower_body_roll``              rider roll  ``rider_lateral``
