@@ -171,5 +171,6 @@ def test_setpoint_weight_enters_the_proportional_term_only():
     assert first.proportional == pytest.approx(kp * (b * 2.0 - 0.5)) and state.integral == 0.0
     second, state = pid.step(state, 2.0, 0.5, 0.1)
     assert state.integral == pytest.approx(0.15)
+    assert second.output == pytest.approx(kp * (b * 2.0 - 0.5) + ki * 0.15)
     with pytest.raises(ValueError, match="setpoint_weight"):
         PID(1.0, setpoint_weight=math.nan)

@@ -108,7 +108,7 @@ def test_bad_schedule_is_refused(tmp_path, schedule, pattern):
 def test_setpoint_weight_out_of_range_is_refused(tmp_path):
     path = tmp_path / "g.yaml"
     path.write_text(yaml.safe_dump({"gains": {"steer_setpoint_weight": -0.1}}))
-    with pytest.raises(ValueError, match="steer_setpoint_weight -0.1: a set-point weight"):
+    with pytest.raises(ValueError, match=r"steer_setpoint_weight -0\.1: a set-point weight"):
         ControlGains.from_file(path)
 
 
@@ -272,14 +272,22 @@ def test_shipped_schedule_holds_a_corner_in_simulation(models, rider, tyre, fast
 
 
 @pytest.mark.slow
-def test_shipped_biomechanical_schedule_in_simulation(models):
-    """One short biomechanical run (it is slow): the pelvis disturbance at 60 m/s with
-    linear tyres completes without divergence."""
-    _, _, g, _ = _shipped("biomechanical", "linear")
-    rd = models("biomechanical", "linear")
+@pytest.mark.parametrize("tyre", TYRES)
+def test_shipped_biomechanical_schedule_in_simulation(models, tyre):
+    """The biomechanical schedules in simulation at two speeds (short runs: the muscles make
+    them slow): the pelvis disturbance at 60 m/s completes without divergence and stays
+    near upright, and a 10 deg corner at 20 m/s heads for the reference."""
+    _, _, g, _ = _shipped("biomechanical", tyre)
+    rd = models("biomechanical", tyre)
+    roll_of = rd.vehicle.index("roll")
     run = simulate(rd, MANEUVERS["pelvis_disturbance"](), 60.0, 1.5, gains=g.at(60.0))
     assert run.completed, run.status
-    assert np.abs(run.q[:, rd.vehicle.index("roll")]).max() < math.radians(5.0)
+    assert np.abs(run.q[:, roll_of]).max() < math.radians(5.0)
+    target = math.radians(10.0)
+    run = simulate(rd, MANEUVERS["corner"](target), 20.0, 3.0, gains=g.at(20.0))
+    assert run.completed, run.status
+    roll = run.q[:, roll_of]
+    assert np.abs(roll).max() < 1.5 * target and roll[-1] > 0.7 * target
 
 
 def test_settle_and_overshoot_terms(models):

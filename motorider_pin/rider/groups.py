@@ -293,6 +293,24 @@ def _params(m: _Muscle, name: str, source: str) -> MuscleParameters:
                             m.tendon_slack_length, m.pennation_angle_at_optimal, 10.0, source)
 
 
+def _hip_actuators(muscles, hip_flexion: float, axis, gain: float,
+                   curves: Thelen2003Curves) -> list[MuscleActuator]:
+    """Both hips' actuators for the Gait2392 ``muscles``: the femur posed at ``hip_flexion``
+    [rad], each path crossing the hip centre about ``axis`` (pelvis frame) with ``gain``
+    [rad per unit of the group's coordinate]; the left side mirrored (z -> -z)."""
+    out = []
+    for side, mirror in (("r", False), ("l", True)):
+        center = _mirror(_HIP_CENTER) if mirror else _HIP_CENTER
+        for m in muscles:
+            origin = _mirror(m.proximal[-1]) if mirror else m.proximal[-1]
+            insertion = _mirror(m.insertion) if mirror else m.insertion
+            posed = tuple(rotate((0.0, 0.0, 1.0), hip_flexion, insertion))
+            path = JointCrossingPath(origin, posed, center, axis, gain=gain,
+                                     fixed_length=m.fixed_length())
+            out.append(MuscleActuator(_params(m, f"{m.name}_{side}", GAIT2392), path, curves))
+    return out
+
+
 def hip_lateral_group(
     hip_flexion: float = POSTURE["hip_flexion"][0],
     coordinate: str = "rider_lateral",
@@ -310,18 +328,9 @@ def hip_lateral_group(
     curves : Thelen2003Curves, optional
         Muscle curves (default :class:`Thelen2003Curves`).
     """
-    curves = curves or Thelen2003Curves()
-    actuators = []
-    for side, mirror in (("r", False), ("l", True)):
-        center = _mirror(_HIP_CENTER) if mirror else _HIP_CENTER
-        for m in _HIP_ABDUCTORS + _HIP_ADDUCTORS:
-            origin = _mirror(m.proximal[0]) if mirror else m.proximal[0]
-            insertion = _mirror(m.insertion) if mirror else m.insertion
-            # femur relative to pelvis: R_x(-phi) R_z(hip_flexion)
-            posed = tuple(rotate((0.0, 0.0, 1.0), hip_flexion, insertion))
-            path = JointCrossingPath(origin, posed, center, (1.0, 0.0, 0.0), gain=-1.0)
-            actuators.append(MuscleActuator(_params(m, f"{m.name}_{side}", GAIT2392), path,
-                                            curves))
+    # femur relative to pelvis: R_x(-phi) R_z(hip_flexion)
+    actuators = _hip_actuators(_HIP_ABDUCTORS + _HIP_ADDUCTORS, hip_flexion, (1.0, 0.0, 0.0),
+                               -1.0, curves or Thelen2003Curves())
     return MuscleGroup(
         "rider_lateral", coordinate, tuple(actuators),
         "hip abductors (gluteus medius) and adductors (adductor longus, brevis, magnus) of "
@@ -368,17 +377,7 @@ def leg_group(
     d = rotate((0.0, 0.0, 1.0), hip_flexion, knee)  # hip to knee, pelvis frame (d_z = 0)
     axis = tuple(np.cross(d, (0.0, 0.0, 1.0)) / np.linalg.norm(d))  # knee moves along +z
     gain = 1.0 / float(np.linalg.norm(d))  # rad per m
-    actuators = []
-    for side, mirror in (("r", False), ("l", True)):
-        center = _mirror(_HIP_CENTER) if mirror else _HIP_CENTER
-        for m in _HIP_SLIDE:
-            origin = _mirror(m.proximal[-1]) if mirror else m.proximal[-1]
-            insertion = _mirror(m.insertion) if mirror else m.insertion
-            posed = tuple(rotate((0.0, 0.0, 1.0), hip_flexion, insertion))
-            path = JointCrossingPath(origin, posed, center, axis, gain=gain,
-                                     fixed_length=m.fixed_length())
-            actuators.append(MuscleActuator(_params(m, f"{m.name}_{side}", GAIT2392), path,
-                                            curves))
+    actuators = _hip_actuators(_HIP_SLIDE, hip_flexion, axis, gain, curves)
     return MuscleGroup(
         "leg", coordinate, tuple(actuators),
         "gluteus maximus (1-3) and minimus (2-3), piriformis, gemelli, pectineus, iliacus "
