@@ -62,9 +62,9 @@ check each against the printed equation, ``tests/paper_controllers.py``):
   on the roll reference is ``kp (b r - y)`` with ``b = <loop>_setpoint_weight`` [-]
   (default 1, the printed law). The feedback path, and so the closed loop's eigenvalues,
   do not depend on ``b``; it shapes only the answer to the reference. Measured on the seed
-  motorcycle with linear tyres (the shipped gains at 20 m/s, a roll step in the exact
-  linearisation): overshoot 42 % with ``b = 1``, 16 % with 0.5 (rigid rider); 32 % and
-  2 % (biomechanical rider). :func:`~motorider_pin.control.tune.setpoint_weights` chooses
+  motorcycle with linear tyres (the rigid rider's shipped feedback gains at 20 m/s, a roll
+  step in the exact linearisation, slow activation lag): overshoot 42 % with ``b = 1``,
+  16 % with 0.5. :func:`~motorider_pin.control.tune.setpoint_weights` chooses
   ``b`` after the feedback gains: on the same step cost, then on the simulated corner.
 * SI units throughout: angles in rad, rates in rad/s, torques in N m, forces in N; e.g.
   ``K_strp`` in N m/rad, ``K_strI`` in N m/(rad s), ``K_strD`` in N m s/rad.
