@@ -50,7 +50,8 @@ LOOPS = {"rigid": ("steer",), "upper_body": ("steer", "lean"),
 def header(vehicle, res, command: str) -> str:
     worst = float(res.max_real_part.max())
     return (f"# {command}\n"
-            f"# closed loop stable at every scheduled speed: {res.stable}; worst real part "
+            f"# closed loop stable at every scheduled speed and midpoint: {res.stable}; worst "
+            "real part "
             f"{worst:.4g} 1/s (max over operating points and activation lags)\n"
             f"# tuned in {res.seconds.sum():.0f} s ({res.evaluations} evaluations)\n")
 

@@ -10,6 +10,7 @@ traceback with ``MOTORIDER_DEBUG=1``). Every command prints what it wrote.
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import os
 import sys
@@ -445,7 +446,8 @@ def _tune_schedule(args, rd, vehicle, loops, rolls) -> int:
         f"--schedule {args.schedule} --loops {','.join(loops)} --seed {args.seed} "
         f"--maxiter {args.maxiter} --popsize {args.popsize}"
         + (f" --roll {args.roll:g}" if args.roll else "") + "\n"
-        f"# closed loop stable at every scheduled speed: {res.stable}; worst real part "
+        f"# closed loop stable at every scheduled speed and midpoint: {res.stable}; worst "
+        "real part "
         f"{worst.max():.4g} 1/s\n" + res.gains.to_yaml(res.notes())
     ).encode("utf-8")
     atomic_write(args.out, lambda fh: fh.write(text))
@@ -453,10 +455,15 @@ def _tune_schedule(args, rd, vehicle, loops, rolls) -> int:
     print(f"tuned {', '.join(loops)} per scheduled speed ({res.evaluations} evaluations); "
           f"closed-loop max real part [1/s]: {per_speed}; wrote {args.out}")
     if not res.stable:
-        k = int(np.argmax(worst))
+        points = [(w, f"{V:g} m/s") for V, w in zip(res.speeds, worst, strict=True)]
+        if res.midpoint_max_real_part is not None:
+            points += [(w, f"{0.5 * (a + b):g} m/s (interpolated gains)") for (a, b), w in
+                       zip(itertools.pairwise(res.speeds), res.midpoint_max_real_part,
+                           strict=True)]
+        w, where = max(points)
         print(f"error: the tuned gains leave the closed loop unstable (max real part "
-              f"{worst[k]:.3g} 1/s at {res.speeds[k]:g} m/s); {args.out} holds them; try "
-              "more --maxiter or another --seed", file=sys.stderr)
+              f"{w:.3g} 1/s at {where}); {args.out} holds them; try more --maxiter or "
+              "another --seed", file=sys.stderr)
         return 1
     return 0
 

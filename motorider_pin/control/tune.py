@@ -211,9 +211,9 @@ def closed_loop(
     torque ``speed_kp (V_ref - V) + speed_ki int(V_ref - V)``, the drive branch). Holding
     it exactly instead (an infinitely stiff drive) changes the spectrum in a turn: in the
     41 deg turn at 20 m/s of the seed motorcycle with linear tyres and the biomechanical
-    rider's gains shipped before the leg and shoulder muscles the least damped pair is +0.25 1/s with the speed held and
-    -0.35 1/s with the controller (ideal steer torque; through the arms with the slow lag
-    +0.61 and -1.24 1/s); the simulation settles
+    rider's gains shipped before the leg and shoulder muscles the least damped pair is
+    +0.25 1/s with the speed held and -0.35 1/s with the controller (ideal steer torque;
+    through the arms with the slow lag +0.61 and -1.24 1/s); the simulation settles
     (``tests/test_turn_linearisation.py`` checks this closed loop against the simulation's).
 
     Parameters
@@ -699,8 +699,10 @@ class ScheduleResult:
 
     @property
     def stable(self) -> bool:
-        """Whether every scheduled point is stable."""
-        return bool(np.all(self.max_real_part < 0))
+        """Whether every scheduled point is stable, and the straight run half-way between
+        neighbouring scheduled speeds with the interpolated gains where that was checked."""
+        mids = () if self.midpoint_max_real_part is None else self.midpoint_max_real_part
+        return bool(np.all(self.max_real_part < 0) and np.all(np.asarray(mids) < 0))
 
     def notes(self) -> dict:
         """The ``spectrum`` and ``operating_points`` blocks of the gains file."""
