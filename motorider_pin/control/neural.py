@@ -190,7 +190,7 @@ class NeuralCommand:
 
     def _muscle_terms(
         self, a: np.ndarray, lm: np.ndarray | None, q, qdot, weights=None
-    ) -> tuple[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray]:
+    ) -> tuple[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Active gains G [N m], passive torque P [N m], tendon forces [N], the moment arms
         ``R_i = r_i . w`` on the demand's coordinate [m] (``r_i`` on the group's joints
         ``q`` for a multi-joint group, weighted by ``weights`` = ``dq/d(coordinate)``),
