@@ -1222,9 +1222,8 @@ def run(rd: ReducedDynamics, maneuver, speed: float, duration: float, gains, neu
     for j, end in enumerate(rd.tyres):
         signals[f"{end}_lateral_force"] = Z[:, n + nu + j]
     forces = slice(n + nu, n + nu + rd.n_forces)
-    for i in range(m):  # contact points and forces, as the Python path records them
-        for key, val in rd.contact_signals(Z[i, :n], LAM[i], Z[i, forces]).items():
-            signals.setdefault(key, np.empty(m))[i] = val
+    # Contact points and forces, as the Python path records them (one call for all samples).
+    signals.update(rd.contact_signals(Z[:, :n], LAM, Z[:, forces]))
     signals["forward_speed"] = V[:, wheel] / veh.forward_speed_scale
     signals["rhs_evaluations"] = np.asarray(evals[:m], dtype=float)
     return SimulationResult(

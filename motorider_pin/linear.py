@@ -1083,7 +1083,8 @@ class ReducedDynamics:
         return {name: np.asarray(v) for name, v in zip(g.name_out(), out, strict=True)}
 
     def contact_signals(self, q: np.ndarray, lam: np.ndarray, F: np.ndarray) -> dict:
-        """Each wheel's contact at a state, for the run file (SI).
+        """Each wheel's contact at a state, or at each of a run's samples, for the run file
+        (SI).
 
         ``{wheel}_contact_x``, ``_contact_y``, ``_contact_z`` [m]: the contact point in the
         road frame (``_contact_z`` is the road's height under the wheel: 0 on a plane);
@@ -1093,25 +1094,35 @@ class ReducedDynamics:
         ``{wheel}_lateral_force`` [N] (to the tyre's left), the lateral reaction (tyre
         models keep theirs as states). ``lam``: :attr:`reactions` [N]; ``F``: the tyre
         force states (empty without tyres). The normal loads are recorded by the caller.
+        One state (1-D arguments) gives floats; ``m`` samples (rows of 2-D arguments, one
+        call of :attr:`f_contact_frames` mapped over them) give arrays of length ``m``.
         """
-        points, headings = (np.asarray(a) for a in self.f_contact_frames(q))
+        single = np.ndim(q) == 1
+        q, lam = np.atleast_2d(q), np.atleast_2d(lam)
+        F = np.asarray(F, dtype=float).reshape(q.shape[0], -1)
+        m, nw = q.shape[0], len(self.vehicle.contacts)
+        frames = self.f_contact_frames if m == 1 else self.f_contact_frames.map(m)
+        # The mapped outputs are the samples' (3, nw) blocks side by side: [i, s * nw + k].
+        points, headings = (np.asarray(a).reshape(3, m, nw) for a in frames(q.T))
         road = self.vehicle.road
         on_surface = road is not None and road.has_surface
         nt = len(self.tyres)
-        out: dict[str, float] = {}
+        out: dict = {}
         for k, wc in enumerate(self.vehicle.contacts):
-            for axis, value in zip("xyz", points[:, k], strict=True):
-                out[f"{wc.name}_contact_{axis}"] = float(value)
-            t = headings[:, k]
+            for axis, value in zip("xyz", points[:, :, k], strict=True):
+                out[f"{wc.name}_contact_{axis}"] = value
+            t = headings[:, :, k]
             if not self.tyres:  # rows x, y, z (world) on a plane; t, l, n on a surface
-                rows = lam[3 * k : 3 * k + 3]
+                rows = lam[:, 3 * k : 3 * k + 3].T
                 long, lat = (rows[0], rows[1]) if on_surface else (
                     rows[0] * t[0] + rows[1] * t[1], rows[1] * t[0] - rows[0] * t[1])
-                out[f"{wc.name}_lateral_force"] = float(lat)
+                out[f"{wc.name}_lateral_force"] = lat
             else:
-                long = F[nt + k] if self.slip else lam[2 * k + 1]
-            out[f"{wc.name}_longitudinal_force"] = float(long)
-        return out
+                long = F[:, nt + k] if self.slip else lam[:, 2 * k + 1]
+            out[f"{wc.name}_longitudinal_force"] = long
+        if single:
+            return {key: float(np.asarray(v).ravel()[0]) for key, v in out.items()}
+        return {key: np.array(v, dtype=float) for key, v in out.items()}
 
     def tyre_loads(self) -> np.ndarray:
         """Normal loads fed to the tyre laws [N] (the ``Fz`` of :attr:`linear_function` and
