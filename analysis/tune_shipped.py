@@ -37,6 +37,7 @@ import numpy as np
 import yaml
 
 from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.loops import LOOPS as LOOP_TABLE
 from motorider_pin.control.tune import point_rolls, setpoint_weights, step_cost, tune_schedule
 from motorider_pin.io import atomic_write
 from motorider_pin.linear import ReducedDynamics
@@ -45,6 +46,11 @@ from motorider_pin.simulate import ControlGains
 
 LOOPS = {"rigid": ("steer",), "upper_body": ("steer", "lean"),
          "biomechanical": ("steer", "lean", "lateral")}
+
+
+def write(path: Path, text: str) -> None:
+    """Write a gains file atomically (UTF-8)."""
+    atomic_write(path, lambda f: f.write(text.encode("utf-8")))
 
 
 def header(vehicle, res, command: str) -> str:
@@ -128,8 +134,7 @@ def main(argv=None) -> int:
         notes = res.notes()
         if args.note and tyre != "rigid":
             notes = {"note": args.note, **notes}
-        out.write_text(header(veh, res, command) + res.gains.to_yaml(notes),
-                       encoding="utf-8")
+        write(out, header(veh, res, command) + res.gains.to_yaml(notes))
         print(f"{args.rider}/{tyre}: wrote {out} ({time.perf_counter() - t0:.0f} s), worst "
               f"{res.max_real_part.max():.4g} 1/s", file=sys.stderr, flush=True)
         if tyre == "rigid":
@@ -153,19 +158,18 @@ def add_setpoint_weights(args) -> int:
         loops = tuple(ops.get("loops", LOOPS[args.rider]))
         turns_to = ops.get("turns_up_to_speed", math.inf)
         speeds = gains.schedule_speeds
+        weights = [w for lp in loops if (w := LOOP_TABLE[lp].setpoint_weight_name)]
         per_speed, costs = [], []
         for V in speeds:
             at = point_rolls(ops["rolls_rad"], V, turns_to)
             g = setpoint_weights(rd, gains, V, loops, at, corner=max(at) or None, **opts)
             per_speed.append(g)
             costs.append(step_cost(rd, g, V, loops, at, **opts))
-            print(f"{args.rider}/{tyre} {V:g} m/s: " + ", ".join(
-                f"{lp}_setpoint_weight {getattr(g, lp + '_setpoint_weight'):.3f}"
-                for lp in loops if lp != "leg") + f"; step cost {costs[-1]:.4g}",
-                file=sys.stderr, flush=True)
-        names = tuple(dict(gains.schedule[1])) + tuple(
-            lp + "_setpoint_weight" for lp in loops
-            if lp != "leg" and lp + "_setpoint_weight" not in dict(gains.schedule[1]))
+            print(f"{args.rider}/{tyre} {V:g} m/s: "
+                  + ", ".join(f"{w} {getattr(g, w):.3f}" for w in weights)
+                  + f"; step cost {costs[-1]:.4g}", file=sys.stderr, flush=True)
+        scheduled = tuple(dict(gains.schedule[1]))
+        names = scheduled + tuple(w for w in weights if w not in scheduled)
         new = ControlGains.scheduled_from(speeds, per_speed, names=names, source=gains.source,
                                           model=gains.model, rider=gains.rider,
                                           tyre=gains.tyre)
@@ -180,8 +184,7 @@ def add_setpoint_weights(args) -> int:
                     + (f" --overshoot {args.overshoot:g}" if args.overshoot else "")
                     + " (spectrum unchanged; cost: the step cost with them)")
         out = Path(args.out) / path.name if args.out else path
-        body = "\n".join(head) + "\n" + new.to_yaml(notes)
-        atomic_write(out, lambda f, b=body: f.write(b.encode("utf-8")))
+        write(out, "\n".join(head) + "\n" + new.to_yaml(notes))
         print(f"{args.rider}/{tyre}: wrote {out}", file=sys.stderr, flush=True)
     return 0
 def retune(args, rd, path: Path, loops: tuple[str, ...], speeds: np.ndarray) -> None:
@@ -209,9 +212,7 @@ def retune(args, rd, path: Path, loops: tuple[str, ...], speeds: np.ndarray) -> 
     if "note" in doc:
         notes = {"note": doc["note"], **notes}
     out = Path(args.out) / path.name if args.out else path
-    out.write_text(header(rd.vehicle, res, command)
-                   + made + "\n"
-                   + res.gains.to_yaml(notes), encoding="utf-8")
+    write(out, header(rd.vehicle, res, command) + made + "\n" + res.gains.to_yaml(notes))
     print(f"{path.name}: wrote {out} ({time.perf_counter() - t0:.0f} s), worst "
           f"{res.max_real_part.max():.4g} 1/s", file=sys.stderr, flush=True)
 

@@ -390,12 +390,13 @@ def step_cost(rd: ReducedDynamics, gains: ControlGains, speed: float, loops: Seq
               rolls: Sequence[float] = (0.0,), *, target: float = 0.2, horizon: float = 4.0,
               effort: float = 1e-5, through_body: bool = True, limit_weight: float = 10.0,
               settle: tuple[float, float] | None = None, overshoot: float | None = None,
-              **_ignored) -> float:
+              limits: np.ndarray | None = None, **_ignored) -> float:
     """The step-response part of the module's cost, the mean over the operating points
     ``rolls`` at ``speed`` [m/s] with the slow activation lag, of a closed loop that is
-    stable there (the search's cost is this plus its stability penalties)."""
+    stable there (the search's cost is this plus its stability penalties). ``limits``
+    (internal): the loops' torque capacities, when the caller has them already."""
     gains = gains.at(speed)
-    limits = _limits(rd, _loops(rd, tuple(loops)))
+    limits = _limits(rd, _loops(rd, tuple(loops))) if limits is None else limits
     tau = activation_lags()[1]
     return float(np.mean([
         _response_cost(*closed_loop(rd, speed, gains, tuple(loops), through_body, tau, r),
@@ -466,6 +467,7 @@ def setpoint_weights(rd: ReducedDynamics, gains: ControlGains, speeds: float | S
     opts = {"target": target, "horizon": horizon, "effort": effort,
             "through_body": through_body, "limit_weight": limit_weight, "settle": settle,
             "overshoot": overshoot}
+    limits = _limits(rd, _loops(rd, tuple(loops)))  # once, not per evaluation
 
     def weighted(b) -> ControlGains:
         return replace(gains, **dict(zip(names, map(float, np.clip(b, 0.0, 1.0)),
@@ -477,8 +479,8 @@ def setpoint_weights(rd: ReducedDynamics, gains: ControlGains, speeds: float | S
         return np.clip(res.x, 0.0, 1.0) if res.fun < cost(x0) else x0
 
     def linear(b) -> float:
-        return float(np.mean([step_cost(rd, weighted(b), V, loops, rolls, **opts)
-                              for V in speeds]))
+        return float(np.mean([step_cost(rd, weighted(b), V, loops, rolls, limits=limits,
+                                        **opts) for V in speeds]))
 
     best = search(linear, np.array([getattr(gains, n) for n in names]),
                   xtol=1e-3, ftol=1e-6)
