@@ -56,7 +56,7 @@ from tqdm import tqdm
 
 from ..linear import ReducedDynamics
 from ..rider.muscles import ActivationDynamics
-from ..simulate import ControlGains
+from ..simulate import MANEUVERS, ControlGains, simulate
 from .arms import arm_steering, equilibrium_configuration, steer_direction
 from .loops import LOOPS, active_loops
 
@@ -415,8 +415,6 @@ def corner_cost(rd: ReducedDynamics, gains: ControlGains, speed: float, roll: fl
     duration, plus the module's ``settle`` term (``t_s`` counted from the end of the roll-in,
     2 s) and ``overshoot`` term on the roll; a run that fails (capsize, contact loss,
     divergence) costs ``1e3`` plus the time it did not reach."""
-    from ..simulate import MANEUVERS, simulate
-
     run = simulate(rd, MANEUVERS["corner"](roll), float(speed), duration, gains=gains.at(speed))
     if not run.completed:
         return 1e3 + duration - float(run.end_time)
