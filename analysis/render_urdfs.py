@@ -1,7 +1,10 @@
 """Regenerate the committed default URDFs in urdf/ from the xacro description.
 
-Usage: python analysis/render_urdfs.py [--out DIR]   (default: the repository's urdf/)
-tests/test_description.py fails when a committed URDF drifts from what this renders.
+Usage: python analysis/render_urdfs.py [--out DIR] [--check]   (default: the repository's urdf/)
+With ``--check`` nothing is written: each committed URDF is compared with the rendering as a
+document (structure exact, numbers to ``URDF_RTOL``/``URDF_ATOL``, so round-off of the last bit
+on another platform is no drift), and the exit status is 1 if any differs.
+tests/test_description.py runs the same comparison.
 """
 
 from __future__ import annotations
@@ -10,7 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from motorider_pin.description import render_urdf
+from motorider_pin.description import render_urdf, urdf_differences
 from motorider_pin.io import atomic_write
 from motorider_pin.params import (
     available_sets,
@@ -22,7 +25,16 @@ from motorider_pin.params import (
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "urdf")
+    parser.add_argument("--check", action="store_true", help="compare, write nothing")
     args = parser.parse_args(argv)
+    if args.check:
+        drift = 0
+        for stem, pset in default_descriptions():
+            path = args.out / f"{stem}.urdf"
+            found = urdf_differences(render_urdf(vehicle_parameters(pset)), path.read_text())
+            drift += bool(found)
+            print(f"{path}: " + ("; ".join(found) if found else "same model"))
+        return 1 if drift else 0
     args.out.mkdir(parents=True, exist_ok=True)
     for stem, pset in default_descriptions():
         text = render_urdf(vehicle_parameters(pset)).encode("utf-8")

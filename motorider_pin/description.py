@@ -9,7 +9,9 @@ parametric twin evaluates on CasADi symbols too.
 
 from __future__ import annotations
 
+import math
 import tempfile
+import xml.etree.ElementTree as ET
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -23,7 +25,7 @@ from .geometry import derived_geometry
 from .params import VehicleParameters
 from .rider.anthropometry import RigidBody, compose
 
-__all__ = ["XACRO_DIR", "render_urdf", "urdf_fields", "xacro_mapping"]
+__all__ = ["XACRO_DIR", "render_urdf", "urdf_differences", "urdf_fields", "xacro_mapping"]
 
 
 def _xacro_dir() -> Path:
@@ -151,6 +153,88 @@ def render_urdf(vp: VehicleParameters) -> str:
     # xacro's banner names the temporary file; drop it so the text depends on the parameters only.
     lines = [ln for ln in text.splitlines() if not ln.startswith(("<!-- |", "<!-- ===="))]
     return "\n".join(lines) + "\n"
+
+
+#: Tolerances of :func:`urdf_differences`: relative, and an absolute floor in SI units (m, rad,
+#: kg, kg m^2) far below any physical value of a vehicle, so that round-off zeros such as
+#: ``-4.1e-18`` (a rotation's last bit on another platform) equal ``0.0``.
+URDF_RTOL = 1e-12
+URDF_ATOL = 1e-15
+
+
+def _number(token: str) -> float | None:
+    try:
+        value = float(token)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else None
+
+
+def _tokens_differ(a: str, b: str, rtol: float, atol: float) -> bool:
+    ta, tb = a.split(), b.split()
+    if len(ta) != len(tb):
+        return True
+    for x, y in zip(ta, tb, strict=True):
+        fx, fy = _number(x), _number(y)
+        if fx is None or fy is None:
+            if x != y:
+                return True
+        elif abs(fx - fy) > atol + rtol * max(abs(fx), abs(fy)):
+            return True
+    return False
+
+
+def urdf_differences(
+    a: str, b: str, rtol: float = URDF_RTOL, atol: float = URDF_ATOL, most: int = 10
+) -> list[str]:
+    """Where two URDF texts differ as documents: structure exact, numbers to a tolerance.
+
+    Elements are compared in document order (tag, attribute names, text); an attribute or a
+    text made of numbers is compared number by number, ``|x - y| <= atol + rtol max(|x|,
+    |y|)``; any other token exactly. Comments, white space and the way a number is written
+    (``0.0``, ``-4.1e-18``, ``1e-3``) do not count, so the same model rendered on platforms
+    whose libraries round the last bit differently compares equal.
+
+    Parameters
+    ----------
+    a, b : str
+        URDF XML texts.
+    rtol, atol : float
+        Relative tolerance and absolute floor (SI units).
+    most : int
+        How many differences to list at the most.
+
+    Returns
+    -------
+    list of str
+        One line per difference (``element path: attribute: a != b``); empty when the two
+        describe the same model.
+    """
+    ea, eb = ET.fromstring(a), ET.fromstring(b)
+    out: list[str] = []
+
+    def walk(x: ET.Element, y: ET.Element, path: str) -> None:
+        if len(out) >= most:
+            return
+        here = f"{path}/{x.tag}" + (f"[{x.get('name')}]" if x.get("name") else "")
+        if x.tag != y.tag:
+            out.append(f"{here}: element {x.tag!r} != {y.tag!r}")
+            return
+        if set(x.attrib) != set(y.attrib):
+            out.append(f"{here}: attributes {sorted(x.attrib)} != {sorted(y.attrib)}")
+        for key in sorted(set(x.attrib) & set(y.attrib)):
+            if _tokens_differ(x.attrib[key], y.attrib[key], rtol, atol):
+                out.append(f"{here}: {key}: {x.attrib[key]!r} != {y.attrib[key]!r}")
+        if _tokens_differ(x.text or "", y.text or "", rtol, atol):
+            out.append(f"{here}: text {x.text!r} != {y.text!r}")
+        cx, cy = list(x), list(y)
+        if len(cx) != len(cy):
+            out.append(f"{here}: {len(cx)} children != {len(cy)}")
+        for u, v in zip(cx, cy, strict=False):
+            walk(u, v, here)
+
+    walk(ea, eb, "")
+    return out[:most]
 
 
 def urdf_fields(tree: dict[str, Any]) -> dict[str, Any]:

@@ -28,8 +28,13 @@ def test_bench_eigen_runs(capsys):
 
 def test_render_urdfs_matches_committed(tmp_path, capsys):
     assert _load("render_urdfs").main(["--out", str(tmp_path)]) == 0
-    for rendered in tmp_path.glob("*.urdf"):
-        assert rendered.read_text() == (REPO / "urdf" / rendered.name).read_text()
+    from motorider_pin.description import urdf_differences
+
+    rendered = sorted(tmp_path.glob("*.urdf"))
+    assert [p.name for p in rendered] == sorted(p.name for p in (REPO / "urdf").glob("*.urdf"))
+    for path in rendered:  # as documents: numbers toleranced (round-off is no drift)
+        assert not urdf_differences(path.read_text(), (REPO / "urdf" / path.name).read_text())
+    assert _load("render_urdfs").main(["--check"]) == 0
 
 
 def test_turning_damping_runs(tmp_path, capsys):

@@ -155,7 +155,7 @@ def test_output_may_not_be_an_input(tmp_path, capsys, no_model):
     link.symlink_to(params)
     code, _, err = run(["eigen", params, "--json", link], capsys)
     assert code == 2 and "input file" in err, err
-    assert params.read_text() == text
+    assert params.read_text() == text  # exact: the input file must be left untouched
 
 
 def test_simulate_output_may_not_be_its_gains_or_emg(tmp_path, capsys, no_model):
@@ -164,7 +164,7 @@ def test_simulate_output_may_not_be_its_gains_or_emg(tmp_path, capsys, no_model)
     args = ["simulate", "benchmark", "--maneuver", "passive", "--gains", gains, "--out", gains]
     code, _, err = run(args, capsys)
     assert code == 2 and "input file" in err and one_line(err), err
-    assert gains.read_bytes() == b"not gains"
+    assert gains.read_bytes() == b"not gains"  # exact: the input file must be left untouched
 
 
 def test_animate_output_may_not_be_its_run_file(tmp_path, capsys):

@@ -15,7 +15,7 @@ from pinocchio_reference import contact_points, holonomic_residual
 sys.path.insert(0, str(REPO / "analysis"))
 from render_urdfs import default_descriptions
 
-from motorider_pin.description import render_urdf
+from motorider_pin.description import render_urdf, urdf_differences
 from motorider_pin.params import vehicle_parameters
 
 POSE_CHAIN = ("x", "y", "z", "yaw", "roll", "pitch")
@@ -26,9 +26,28 @@ def test_committed_urdf_does_not_drift(name, pset):
     committed = REPO / "urdf" / f"{name}.urdf"
     assert committed.is_file(), f"run analysis/render_urdfs.py to create {committed}"
     rendered = render_urdf(vehicle_parameters(pset))
-    assert rendered == committed.read_text(), (
-        f"{committed} differs from the xacro rendering; run analysis/render_urdfs.py"
-    )
+    # As documents, numbers toleranced: a byte-for-byte text check fails wherever a library
+    # rounds the last bit differently (-4.1e-18 for 0.0) although the model is the same.
+    drift = urdf_differences(rendered, committed.read_text())
+    assert not drift, f"{committed}: {drift}; run analysis/render_urdfs.py"
+
+
+def test_urdf_differences_sees_a_real_change_and_not_round_off():
+    text = (REPO / "urdf" / "benchmark.urdf").read_text()
+    assert urdf_differences(text, text) == []
+    # Round-off: a zero written as -4e-18, a number written another way.
+    noisy = text.replace(' xyz="0 0 0"', ' xyz="-4.118039299883879e-18 0.0 0e0"', 1)
+    assert noisy != text and urdf_differences(noisy, text) == []
+    # A real change: one mass by one part in 1e9, a renamed joint, a missing element.
+    mass = text.index('<mass value="')
+    start = mass + len('<mass value="')
+    value = float(text[start:text.index('"', start)])
+    heavier = text[:start] + repr(value * (1 + 1e-9)) + text[text.index('"', start):]
+    assert any("mass" in d and "value" in d for d in urdf_differences(heavier, text))
+    renamed = text.replace('name="steer"', 'name="steering"', 1)
+    assert urdf_differences(renamed, text)
+    fewer = text.replace(text[mass:text.index("/>", mass) + 2], "", 1)
+    assert urdf_differences(fewer, text)
 
 
 def test_structure(benchmark_vehicle):

@@ -14,7 +14,7 @@ def test_copy_equals_shared_reference(name):
     shared = SHARED_REFERENCE / name
     if not shared.is_file():
         pytest.skip(f"{shared} not present outside a project checkout")
-    assert (DATA / name).read_bytes() == shared.read_bytes()
+    assert (DATA / name).read_bytes() == shared.read_bytes()  # exact: a copy of the file
     assert b'"source"' in (DATA / name).read_bytes()
 
 

@@ -100,6 +100,8 @@ def _eigen_json(tmp_path, capsys, c: float, lam: float) -> dict:
 
 
 def test_store_equals_motorider_eigen_bitwise(full_store, tmp_path, capsys):
+    # Exact by construction: the store and `motorider eigen` run the same code on this machine
+    # (BLAS threads pinned), and JSON writes floats with repr, which round-trips exactly.
     ds = open_sweep(full_store)
     assert ds.sizes["point"] == 9 and ds.sizes["speed"] == 21 and ds.sizes["mode"] == 4
     assert ds.attrs["states"] == ["roll", "steer", "roll_rate", "steer_rate"]

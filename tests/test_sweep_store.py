@@ -99,6 +99,8 @@ def files(store: Path, *, skip_root: bool = False) -> dict[str, bytes]:
 
 
 def assert_bitwise_equal(store: Path, clean: Path, *, skip_root: bool = False) -> None:
+    # Exact by construction: both stores are computed in this process by the same code on the
+    # same machine (BLAS threads pinned), and a repair must restore the very bytes.
     got, ref = files(store, skip_root=skip_root), files(clean, skip_root=skip_root)
     assert sorted(got) == sorted(ref)
     for rel in ref:
