@@ -79,13 +79,15 @@ def _runs(record: dict, only: str | None) -> None:
             vehicle = mr.build_vehicle("seed-motorcycle", rider=rider, tyre=tyre)
             path = default_gains_path(vehicle)
             gains = mr.ControlGains.from_file(path) if path.is_file() else None
-            rd = mr.ReducedDynamics(vehicle)
             for maneuver, factory in mr.MANEUVERS.items():
                 paths = (True, False) if rider == "rigid" and tyre == "rigid" else (True,)
                 for compiled in paths:
                     key = f"run/{rider}/{tyre}/{maneuver}/{'compiled' if compiled else 'python'}"
                     if only and only not in key:
                         continue
+                    # A fresh model per run: a model's caches (equilibria, graphs) carry over
+                    # from one run to the next, and the record must not depend on run order.
+                    rd = mr.ReducedDynamics(vehicle)
                     speed = RUN_SPEEDS.get(maneuver, 20.0)
                     run = mr.simulate(rd, factory(), speed, RUN_SECONDS, gains=gains,
                                       compiled=compiled, jit="off")
