@@ -1,13 +1,13 @@
 """Steady turns on banked roads: lean relative to the road and steer torque against bank.
 
 A turn of horizontal radius R at speed V on a road banked by beta (falling towards the turn's
-centre) is, in the road frame where the model lives (:mod:`motorider_pin.road`), a steady turn
+centre) is, in the road frame where the model lives (:mod:`motorider_pin.model.road`), a steady turn
 about the road's normal of radius ``R / cos(beta)`` with gravity rotated by ``beta``: its
 in-plane centripetal acceleration ``V^2 cos(beta) / R`` balances the in-plane gravity
 ``g sin(beta)`` at the ideal bank ``atan(V^2 / (g R))``, where the lean relative to the road
 vanishes up to the gyroscopic and mass-distribution corrections (the normal part of the
 centripetal acceleration, which only loads the tyres, is not modelled). For each bank the
-script solves the turn (``motorider_pin.turning.steady_turn``, continued from the straight
+script solves the turn (``motorider_pin.stability.turning.steady_turn``, continued from the straight
 run on the banked road), prints lean, steer angle and steer torque, and plots lean and steer
 torque against bank; ``--json`` writes the numbers.
 
@@ -28,19 +28,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.formats import parse_speeds
 from motorider_pin.io import atomic_write, check_writable, write_json
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import ParameterError
-from motorider_pin.road import Road
-from motorider_pin.turning import steady_turn
+from motorider_pin.model.road import Road
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import ParameterError
+from motorider_pin.stability.turning import steady_turn
 
 
 def banked_turn(model: str, speed: float, radius: float, bank: float, rider=None, tyre=None):
     """The steady right turn of horizontal radius ``radius`` [m] at ``speed`` [m/s] on a road
     banked by ``bank`` [rad] (falling to the right, towards the centre): the
-    :class:`~motorider_pin.turning.SteadyTurn` in the road frame."""
+    :class:`~motorider_pin.stability.turning.SteadyTurn` in the road frame."""
     road = Road(bank=bank, source="analysis/banked_turns.py")
     rd = ReducedDynamics(build_vehicle(model, rider=rider, tyre=tyre, road=road))
     return steady_turn(rd, speed, radius=-radius / math.cos(bank))

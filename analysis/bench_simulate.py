@@ -1,7 +1,8 @@
 """Benchmark: a 10 s corner at 20 m/s for each rider fidelity, rigid rolling and linear tyres.
 
 For every ``<rider>/<tyre>`` it builds the model and the compiled closed loop
-(:mod:`motorider_pin.closed_loop`) with the rider's shipped gains for that tyre model, then
+(:mod:`motorider_pin.simulation.closed_loop`) with the rider's shipped gains for that tyre model,
+then
 runs it in process, on one core (BLAS limited to one thread). All times are **CPU times**
 of this process (``time.process_time``; plus the C compiler's, a child process, with
 ``--jit``), not wall time: the machine is shared, and a loaded machine stretches wall time,
@@ -52,10 +53,10 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from motorider_pin import ReducedDynamics, build_vehicle
-from motorider_pin.closed_loop import BLOCK, CACHE_ENV, build_closed_loop, run
 from motorider_pin.control.gains import default_gains_path
 from motorider_pin.io import write_json
-from motorider_pin.simulate import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.closed_loop import BLOCK, CACHE_ENV, build_closed_loop, run
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
 
 RIDERS = ("rigid", "upper_body", "biomechanical")
 TYRES = ("rigid", "linear")

@@ -5,7 +5,7 @@ Usage: python analysis/sport_checks.py [--model sharp-limebeer2001] [--rider rig
            [--turn-speeds 10:60:11] [--roll-deg 40] [--wobble-speeds 20:80:4]
            [--json OUT.json] [--plot OUT.png]
 
-Steady turns (motorider_pin.turning.steady_turn, roll imposed, speed held) with the magic
+Steady turns (motorider_pin.stability.turning.steady_turn, roll imposed, speed held) with the magic
 formula at dynamic normal loads and, for comparison, at the static ones: steer angle [deg],
 rider's steer torque [N m] (positive to the left; the turn is to the right, so negative
 torque steers into the turn) and radius [m]. Wobble (analysis/sport_modes.py, by
@@ -25,11 +25,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from sport_modes import wobble_and_weave
 
+from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write, check_writable, write_json
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import load_parameter_set
-from motorider_pin.turning import steady_turn
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import load_parameter_set
+from motorider_pin.stability.turning import steady_turn
 
 
 def steer_torques(model: str, rider: str, speeds: np.ndarray, roll: float, load: str) -> list:

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@
         [--loops LOOP[,LOOP...]] [--setpoint-weights-only] [--out DIR]
 
 For each tyre model in order (rigid first: the tyre models are warm-started from its
-schedule), :func:`motorider_pin.control.tune.tune_schedule` tunes the rider's loops per
+schedule), :func:`motorider_pin.studies.tune.tune_schedule` tunes the rider's loops per
 scheduled speed about straight running and the steady turn at ``--roll`` (every tyre model:
 the turn's linearisation has the forward speed free, held by the speed controller), with
 activation lags, tyre states and the muscle groups' torque limits, and writes the schedule
@@ -14,7 +14,7 @@ with its closed-loop spectrum. Each search is warm-started from the rigid-tyre s
 from the file it replaces. One line per finished speed on stderr.
 
 With ``--setpoint-weights-only`` the files' feedback gains are kept and only the loops'
-set-point weights are chosen again (:func:`motorider_pin.control.tune.setpoint_weights`,
+set-point weights are chosen again (:func:`motorider_pin.studies.tune.setpoint_weights`,
 per scheduled speed, about the file's operating points, with this command's cost options;
 where the file has a steady turn at that speed, refined on the simulated corner to its
 roll): the closed-loop spectrum written in the file does not depend on them and stays as
@@ -38,11 +38,11 @@ import yaml
 
 from motorider_pin.control.gains import default_gains_path
 from motorider_pin.control.loops import LOOPS as LOOP_TABLE
-from motorider_pin.control.tune import point_rolls, setpoint_weights, step_cost, tune_schedule
+from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.simulate import ControlGains
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.reference import ControlGains
+from motorider_pin.studies.tune import point_rolls, setpoint_weights, step_cost, tune_schedule
 
 LOOPS = {"rigid": ("steer",), "upper_body": ("steer", "lean"),
          "biomechanical": ("steer", "lean", "lateral")}

@@ -1,6 +1,7 @@
 """Damping and frequency of the oscillatory modes about steady turns, against roll angle.
 
-At one forward speed, steady turns are solved at each roll angle (``motorider_pin.turning``,
+At one forward speed, steady turns are solved at each roll angle
+(``motorider_pin.stability.turning``,
 continued from straight running), linearised with the steer torque and the speed held, and
 their modes tracked across roll; each tracked branch keeps the label its mode has in the
 straight-running eigen-sweep at that speed (weave, wobble, ...). Prints a table (steer angle,
@@ -27,12 +28,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write, check_writable
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.modes import mode_column
-from motorider_pin.params import ParameterError
-from motorider_pin.turning import TurnSweep, turn_eigenvalues
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import ParameterError
+from motorider_pin.stability.modes import mode_column
+from motorider_pin.stability.turning import TurnSweep, turn_eigenvalues
 
 
 def parse_rolls(text: str, degrees: bool) -> np.ndarray:
@@ -52,7 +53,8 @@ def parse_rolls(text: str, degrees: bool) -> np.ndarray:
 
 def oscillatory_modes(sweep: TurnSweep) -> list[tuple[str, int]]:
     """(label, column) of each oscillatory mode, slowest first: one column per name, the
-    one :func:`motorider_pin.modes.mode_column` picks (of a pair, the member with Im > 0)."""
+    one :func:`motorider_pin.stability.modes.mode_column` picks (of a pair, the member with Im >
+    0)."""
     lam = sweep.eigenvalues
     osc = np.abs(lam.imag) > 1e-9 * (1.0 + np.abs(lam))
     out = [

@@ -73,7 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
 
     import motorider_pin as mr
-    from motorider_pin.plots import (
+    from motorider_pin.viz.plots import (
         comparison_labels,
         plot_eigen_sweep,
         plot_fidelity_comparison,

@@ -13,11 +13,17 @@ Typical use::
 
 __version__ = "0.1.0"
 
-from .linear import CanonicalMatrices, EigenSweep, LinearModel, ReducedDynamics, eigen_sweep
-from .model import Vehicle, build_vehicle
-from .params import ParameterError, ParameterSet, available_sets, load_parameter_set
-from .simulate import MANEUVERS, ControlGains, SimulationResult, simulate
-from .turning import steady_turn, turn_eigenvalues
+from motorider_pin.dynamics.reduced import CanonicalMatrices, LinearModel, ReducedDynamics
+from motorider_pin.model.vehicle import Vehicle, build_vehicle
+from motorider_pin.params.sets import (
+    ParameterError,
+    ParameterSet,
+    available_sets,
+    load_parameter_set,
+)
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, SimulationResult, simulate
+from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
+from motorider_pin.stability.turning import steady_turn, turn_eigenvalues
 
 __all__ = [
     "MANEUVERS",

@@ -20,7 +20,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 import yaml
 
-from .errors import UsageError
+from motorider_pin.errors import UsageError
 
 __all__ = [
     "MAX_SPEEDS",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -9,6 +10,10 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+# The tests test the checkout they sit in, also in pytest-xdist's workers and in a second git
+# worktree (an editable install elsewhere would otherwise win).
+if sys.path[0] != str(REPO):
+    sys.path.insert(0, str(REPO))
 SHARED_REFERENCE = REPO.parent / "shared" / "reference"
 #: Reference data with its source inside each file (copies of ../shared/reference where
 #: that exists; tests/test_reference_data.py checks that they agree).
@@ -55,7 +60,7 @@ FD_ATOL = 1e-7
 @pytest.fixture(scope="session")
 def benchmark_vehicle():
     """The Meijaard (2007) benchmark bicycle, built once per session."""
-    from motorider_pin.model import build_vehicle
+    from motorider_pin.model.vehicle import build_vehicle
 
     return build_vehicle("benchmark")
 
@@ -63,6 +68,6 @@ def benchmark_vehicle():
 @pytest.fixture(scope="session")
 def benchmark_reduced(benchmark_vehicle):
     """Reduced dynamics of the benchmark bicycle, built once per session."""
-    from motorider_pin.linear import ReducedDynamics
+    from motorider_pin.dynamics.reduced import ReducedDynamics
 
     return ReducedDynamics(benchmark_vehicle)

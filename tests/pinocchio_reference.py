@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from motorider_pin.contact import WheelContact, contact_height, contact_offset, deflected
-from motorider_pin.model import Vehicle
+from motorider_pin.model.contact import WheelContact, contact_height, contact_offset, deflected
+from motorider_pin.model.vehicle import Vehicle
 
 
 def _deflected(vehicle: Vehicle, wc: WheelContact, q: np.ndarray) -> WheelContact:

@@ -28,7 +28,7 @@ def test_bench_eigen_runs(capsys):
 
 def test_render_urdfs_matches_committed(tmp_path, capsys):
     assert _load("render_urdfs").main(["--out", str(tmp_path)]) == 0
-    from motorider_pin.description import urdf_differences
+    from motorider_pin.description.urdf import urdf_differences
 
     rendered = sorted(tmp_path.glob("*.urdf"))
     assert [p.name for p in rendered] == sorted(p.name for p in (REPO / "urdf").glob("*.urdf"))

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from motorider_pin.control.arms import ArmSteering, arm_element
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
 from motorider_pin.rider.groups import BIARTICULAR, arm_group, elbow_group
-from motorider_pin.simulate import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
 
 pytestmark = pytest.mark.slow
 
@@ -24,7 +24,7 @@ def bio():
 
 def _gains(rider: str, speed: float = 20.0) -> ControlGains:
     """The shipped gains (a schedule in speed) at ``speed`` [m/s]."""
-    from motorider_pin.cli import default_gains_path
+    from motorider_pin.cli.main import default_gains_path
 
     return ControlGains.from_file(default_gains_path(build_vehicle("seed-motorcycle",
                                                                    rider=rider))).at(speed)
@@ -262,7 +262,7 @@ def test_tune_linearises_the_steer_loop_through_the_body(bio):
     """The gain search sees the plant the simulation drives: elbow torques of the arms' map
     for the biomechanical rider (shipped gains stable so at 20 and 60 m/s), the steer joint
     itself for the rigid rider (identical matrices)."""
-    from motorider_pin.control.tune import closed_loop
+    from motorider_pin.studies.tune import closed_loop
 
     rigid = ReducedDynamics(build_vehicle("seed-motorcycle", rider="rigid"))
     g = _gains("rigid")

@@ -15,8 +15,9 @@ import pytest
 from bicycleparameters.models import Meijaard2007Model
 from bicycleparameters.parameter_sets import Meijaard2007ParameterSet
 
-from motorider_pin.linear import ReducedDynamics, eigen_sweep
-from motorider_pin.model import build_vehicle
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.stability.eigen_sweep import eigen_sweep
 
 T = np.diag([1.0, -1.0])
 
@@ -97,7 +98,7 @@ def test_modes_tracked_not_sorted(benchmark_reduced):
 
 def _random_bicycle(rng):
     """A benchmark-like bicycle with every parameter perturbed, physically valid."""
-    from motorider_pin.params import load_parameter_set
+    from motorider_pin.params.sets import load_parameter_set
 
     base = dict(load_parameter_set("benchmark").values)
     for _ in range(100):

@@ -13,12 +13,12 @@ import pinocchio as pin
 import pytest
 from scipy.integrate import simpson
 
-from motorider_pin.cli import main
-from motorider_pin.contact import contact_offset
+from motorider_pin.cli.main import main
 from motorider_pin.control.gains import default_gains_path
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.simulate import MANEUVERS, ControlGains, simulate
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.contact import contact_offset
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +100,7 @@ def test_braking_front_load_transfer(seed_rigid):
     f_rear = run.signals["rear_brake_torque"][-1] / veh.vp.rear_wheel.radius
     assert f_front / (f_front + f_rear) == pytest.approx(0.7, abs=1e-12)
     assert run.signals["drive_torque"][-1] == 0.0
-    from motorider_pin.plots import plot_run
+    from motorider_pin.viz.plots import plot_run
 
     labels = [a.get_ylabel() for a in plot_run(run).axes]
     assert {"forward speed [m/s]", "contact forces [N]"} <= set(labels)
@@ -204,7 +204,7 @@ def test_cli_bad_longitudinal_input_exit_2(tmp_path, capsys, args, pattern):
 def test_cli_brake_run_file(tmp_path, capsys):
     """The run file keeps the wheel torques in tau, the normal loads and the speed
     reference; the CLI says the run ended before standstill."""
-    from motorider_pin.run import SimulationResult
+    from motorider_pin.simulation.result import SimulationResult
 
     out = tmp_path / "run.npz"
     code = main(["simulate", "seed-motorcycle", "--rider", "rigid", "--maneuver", "brake",
@@ -239,7 +239,7 @@ def test_quasi_steady_load_transfer(decel):
     """The quasi-steady state (tilted effective gravity, speed held): its contact reactions
     are the static loads plus m a h / w at its own equilibrium posture, to rounding; the
     front brake torque takes its share of the braking force."""
-    from motorider_pin.quasi_steady import quasi_steady
+    from motorider_pin.stability.quasi_steady import quasi_steady
 
     veh = build_vehicle("seed-motorcycle", rider="rigid")
     rd = quasi_steady(veh, decel, 0.7)
@@ -261,8 +261,8 @@ def test_braking_destabilises_the_wobble():
     braking on a level surface [...] the damping of the wobble mode is substantially
     increased when [...] accelerating". The wobble is named on level running
     (eigen_sweep) and followed in steps of 0.5 m/s^2 (nearest root)."""
-    from motorider_pin.linear import eigen_sweep
-    from motorider_pin.quasi_steady import quasi_steady
+    from motorider_pin.stability.eigen_sweep import eigen_sweep
+    from motorider_pin.stability.quasi_steady import quasi_steady
 
     veh = build_vehicle("sharp-limebeer2001")
     speeds = np.array([40.0, 50.0])

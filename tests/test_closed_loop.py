@@ -1,4 +1,5 @@
-"""The compiled closed loop (motorider_pin.closed_loop) against the Python reference loop."""
+"""The compiled closed loop (motorider_pin.simulation.closed_loop) against the Python reference
+loop."""
 
 from __future__ import annotations
 
@@ -10,16 +11,16 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from motorider_pin import closed_loop
-from motorider_pin.cli import default_gains_path, main
-from motorider_pin.dynamics import mechanical_energy
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.simulate import MANEUVERS, ControlGains, Maneuver, simulate
+import motorider_pin.simulation.closed_loop as closed_loop
+from motorider_pin.cli.main import default_gains_path, main
+from motorider_pin.dynamics.kkt import mechanical_energy
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, Maneuver, simulate
 
 pytestmark = pytest.mark.slow
-sim = importlib.import_module("motorider_pin.simulate")  # the module (the package exports a
-# function of the same name)
+# The module itself (the package exports a function of the same name).
+sim = importlib.import_module("motorider_pin.simulation.reference")
 
 
 class _CapturedError(Exception):
@@ -27,7 +28,7 @@ class _CapturedError(Exception):
 
 
 def python_rhs(monkeypatch, rd, maneuver, speed, gains, neural=True):
-    """The right-hand side ``(t, z) -> dz/dt`` that simulate.py's Python loop integrates
+    """The right-hand side ``(t, z) -> dz/dt`` that reference.py's Python loop integrates
     (taken from its first integrator call) and its initial state."""
     got = {}
 
@@ -460,7 +461,7 @@ def test_library_cache_second_process_and_corrupt_entry(monkeypatch, tmp_path, c
     import sys
 
     monkeypatch.setenv(closed_loop.CACHE_ENV, str(tmp_path))
-    code = ("import casadi as ca; from motorider_pin import closed_loop as c; "
+    code = ("import casadi as ca; from motorider_pin.simulation import closed_loop as c; "
             "x = ca.SX.sym('x'); f = ca.Function('tiny', [x], [ca.sin(x) * x]); "
             "print(c.is_cached(f, 'forward'), float(c._compiled(f, 'forward')(0.5)))")
     x = ca.SX.sym("x")

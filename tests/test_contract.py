@@ -18,18 +18,19 @@ import pytest
 import yaml
 from conftest import REPO
 
-from motorider_pin import cli, sweep
-from motorider_pin.cliargs import JSON, Output, check_output_folder, check_outputs
-from motorider_pin.control.tune import TuneResult
+import motorider_pin.cli.main as cli
+from motorider_pin import sweep
+from motorider_pin.cli.args import JSON, Output, check_output_folder, check_outputs
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, did_you_mean, parse_speeds, plain
-from motorider_pin.params import (
+from motorider_pin.params.sets import (
     ParameterError,
     available_sets,
     load_parameter_set,
     parse_parameter_text,
 )
-from motorider_pin.simulate import ControlGains
+from motorider_pin.simulation.reference import ControlGains
+from motorider_pin.studies.tune import TuneResult
 from motorider_pin.sweep import store as sweep_store
 
 
@@ -115,7 +116,7 @@ def test_outputs_checked_before_any_work(tmp_path, capsys, no_model, args, patte
 
 @pytest.mark.parametrize("out", ["/proc/seed", "/proc", "/no/such/dir/seed"])
 def test_reproduce_seed_unwritable_out_is_exit_2(capsys, monkeypatch, out):
-    import motorider_pin.reproduce as rep
+    import motorider_pin.studies.reproduce as rep
 
     def refuse(*args, **kwargs):
         raise AssertionError("reproduce_seed ran")
@@ -519,16 +520,21 @@ def _package_imports() -> dict[str, set[str]]:
 
 def test_nothing_below_the_cli_imports_it():
     graph = _package_imports()
-    users = sorted(m for m, deps in graph.items() if "motorider_pin.cli" in deps)
+    users = sorted(
+        m for m, deps in graph.items()
+        if "motorider_pin.cli.main" in deps and not m.startswith("motorider_pin.cli.")
+    )
     assert users == [], users
-    for module in ("motorider_pin.reproduce", "motorider_pin.sweep", "motorider_pin.viz.cli"):
-        assert module in graph and "motorider_pin.cli" not in graph[module]
+    for module in (
+        "motorider_pin.studies.reproduce", "motorider_pin.sweep", "motorider_pin.cli.viz"
+    ):
+        assert module in graph and "motorider_pin.cli.main" not in graph[module]
 
 
 def test_one_parser_module_for_the_text_formats():
     """``START:STOP:N``, ``NAME=VALUE`` and finite numbers are parsed in formats.py only."""
     graph = _package_imports()
-    for module in ("motorider_pin.cli", "motorider_pin.viz.cli", "motorider_pin.sweep"):
+    for module in ("motorider_pin.cli.main", "motorider_pin.cli.viz", "motorider_pin.sweep"):
         deps = set().union(
             *(d for m, d in graph.items() if m == module or m.startswith(module + "."))
         )
@@ -547,7 +553,7 @@ def test_commands_registered_statically():
     for name in ("eigen", "info", "simulate", "tune", "reproduce-seed", "snapshot", "animate"):
         assert name in sub
     assert "sweep" in sub
-    assert "importlib" not in (REPO / "motorider_pin" / "cli.py").read_text()
+    assert "importlib" not in (REPO / "motorider_pin" / "cli" / "main.py").read_text()
 
 
 # ------------------------------------------------------------------------------ the README

@@ -7,21 +7,21 @@ import pytest
 from conftest import FD_ATOL, FD_RTOL, central_difference
 from pinocchio_reference import holonomic_residual
 
-from motorider_pin.dynamics import (
+from motorider_pin.dynamics.kkt import (
     constrained_forward_dynamics,
     constraint_rows,
     mechanical_energy,
 )
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import load_parameter_set
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import load_parameter_set
 
 
 def torus_vehicle(crown: float):
     """The benchmark bicycle with toroidal tyres of crown radius ``crown`` [m]."""
     import yaml
 
-    from motorider_pin.params import parse_parameter_text, vehicle_parameters
+    from motorider_pin.params.sets import parse_parameter_text, vehicle_parameters
 
     tree = vehicle_parameters(load_parameter_set("benchmark")).description_mapping()
     tree.pop("name")

@@ -1,4 +1,5 @@
-"""The package's module graph: no import cycles, and nothing below the CLI imports it.
+"""The package's module graph: a folder per pipeline stage, each importing only the stages
+below it; no import cycles; nothing below the CLI imports it.
 
 Edges are every import statement of the package's own modules, at any depth (function-level
 imports included) plus ``importlib.import_module`` calls with a literal name, resolved to
@@ -15,6 +16,18 @@ from pathlib import Path
 from conftest import REPO
 
 PACKAGE = "motorider_pin"
+#: The pipeline's stages, lowest first: a module may import its own stage and those below.
+#: ``base`` holds the shared utilities (errors, atomic output, number and file formats); the
+#: package's ``__init__`` (the public facade) sits above what it exports, below what uses it.
+STAGES = (
+    "base", "rider", "tyres", "params", "description", "model", "dynamics", "stability",
+    "control", "simulation", "facade", "viz", "studies", "sweep", "cli",
+)
+BASE = ("errors", "io", "formats")
+#: Limits of the layout (issue "one law, one home"): top-level modules and folders of the
+#: package, and levels of the import graph between them.
+MAX_ROOMS = 18
+MAX_LEVELS = 11
 
 
 def _modules() -> dict[str, tuple[Path, bool]]:
@@ -88,6 +101,65 @@ def _cycles(edges: dict[str, set[str]]) -> list[list[str]]:
     return found
 
 
+def _stage(module: str) -> str:
+    parts = module.split(".")
+    if len(parts) == 1:
+        return "facade"
+    top = parts[1]
+    if top in BASE:
+        return "base"
+    assert top in STAGES, f"{module}: not in a stage folder (tests/test_layout.py STAGES)"
+    return top
+
+
+def _rooms() -> set[str]:
+    return {m.split(".")[1] for m in _modules() if "." in m}
+
+
+def test_every_module_is_in_a_stage():
+    assert not [m for m in _modules() if "." in m and m.split(".")[1] not in (*STAGES, *BASE)]
+    assert len(_rooms()) <= MAX_ROOMS, sorted(_rooms())
+
+
+def _upward(edges: dict[str, set[str]]) -> list[str]:
+    rank = {s: i for i, s in enumerate(STAGES)}
+    return sorted(
+        f"{source} ({_stage(source)}) -> {target} ({_stage(target)})"
+        for source, targets in edges.items()
+        for target in targets
+        if rank[_stage(target)] > rank[_stage(source)]
+    )
+
+
+def test_stages_import_only_stages_below():
+    assert _upward(_imports()) == []
+
+
+def test_import_levels():
+    """The longest chain of imports between the package's top-level rooms."""
+    room = {m: (m.split(".")[1] if "." in m else "__init__") for m in _modules()}
+    edges: dict[str, set[str]] = {}
+    for source, targets in _imports().items():
+        edges.setdefault(room[source], set()).update(
+            room[t] for t in targets if room[t] != room[source]
+        )
+    depth: dict[str, int] = {}
+
+    def level(r: str) -> int:
+        if r not in depth:
+            depth[r] = 1 + max((level(t) for t in edges.get(r, ())), default=0)
+        return depth[r]
+
+    assert max(level(r) for r in edges) <= MAX_LEVELS, depth
+
+
+def test_the_stage_check_sees_an_upward_import():
+    # The checker itself: the model importing the dynamics is upward, the reverse is not.
+    model, reduced = f"{PACKAGE}.model.vehicle", f"{PACKAGE}.dynamics.reduced"
+    assert _upward({model: {reduced}}) == [f"{model} (model) -> {reduced} (dynamics)"]
+    assert _upward({reduced: {model}, f"{PACKAGE}.cli.main": {f"{PACKAGE}.io"}}) == []
+
+
 def test_no_import_cycles():
     assert _cycles(_imports()) == []
 
@@ -106,4 +178,4 @@ def test_nothing_below_the_cli_imports_it():
 
 def test_the_graph_sees_function_level_imports():
     # The checker itself: an import inside a function (cli's lazy plotting) is an edge.
-    assert f"{PACKAGE}.plots" in _imports()[f"{PACKAGE}.cli"]
+    assert f"{PACKAGE}.viz.plots" in _imports()[f"{PACKAGE}.cli.main"]

@@ -21,12 +21,12 @@ import pytest
 import yaml
 
 import motorider_pin
-import motorider_pin.params as params
+import motorider_pin.params.sets as params
 import motorider_pin.rider.posture as posture
-from motorider_pin.cli import main
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import (
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import (
     OPTIONAL_GROUPS,
     ParameterError,
     load_parameter_set,
@@ -366,13 +366,17 @@ def test_rider_package_is_a_leaf():
     pkg = Path(motorider_pin.__file__).parent
     for path in (pkg / "rider").glob("*.py"):
         for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom):
-                assert node.level <= 1 or node.module is None, (path.name, node.module)
-                assert not (node.level == 0 and (node.module or "").startswith("motorider_pin"))
-    tree = ast.parse((pkg / "params.py").read_text())
+            if isinstance(node, ast.ImportFrom) and node.level == 0:
+                module = node.module or ""
+                inside = module.startswith("motorider_pin.rider")
+                assert inside or not module.startswith("motorider_pin"), (path.name, module)
+    tree = ast.parse((pkg / "params" / "sets.py").read_text())
     for fn in (n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)):
         for node in ast.walk(fn):
-            assert not (isinstance(node, ast.ImportFrom) and node.level >= 1), fn.name
+            own = isinstance(node, ast.ImportFrom) and (
+                node.level >= 1 or (node.module or "").startswith("motorider_pin")
+            )
+            assert not own, fn.name
 
 
 @pytest.mark.parametrize(

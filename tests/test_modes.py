@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 from motorider_pin import build_vehicle
-from motorider_pin.cli import main
-from motorider_pin.linear import ReducedDynamics, eigen_sweep
-from motorider_pin.modes import LATERAL_GROUPS, STEER_DOMINATED
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.stability.eigen_sweep import eigen_sweep
+from motorider_pin.stability.modes import LATERAL_GROUPS, STEER_DOMINATED
 
 FIDELITIES = ("rigid", "upper_body", "biomechanical")
 
@@ -183,7 +184,7 @@ def test_exceptional_points_tracked_by_order_not_rounding():
     """Where a complex pair becomes two real roots (or two real roots a pair), a real root
     is exactly as close to a member as to its conjugate: the tie goes by order (the member
     with negative imaginary part to the smaller real root), whatever the rounding."""
-    from motorider_pin.modes import track_modes
+    from motorider_pin.stability.modes import track_modes
 
     speeds = np.linspace(0.0, 3.0, 31) + 0.013
 
@@ -211,7 +212,7 @@ def test_names_survive_rounding_of_a_parameter():
     """The biomechanical rider on linear tyres (48 states, many real rider roots meeting and
     parting): a relative change of 1e-12 or 1e-13 in one parameter changes no name, and every
     name stays on the same eigenvalues."""
-    from motorider_pin.params import load_parameter_set
+    from motorider_pin.params.sets import load_parameter_set
 
     base = load_parameter_set("seed-motorcycle").with_options(
         rider="biomechanical", tyre="linear", hand_closure="spherical"

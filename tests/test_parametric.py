@@ -17,11 +17,11 @@ import pytest
 from scipy.optimize import linear_sum_assignment
 
 from motorider_pin import build_vehicle
-from motorider_pin.description import urdf_fields, xacro_mapping
-from motorider_pin.geometry import derived_geometry
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.parametric import ParametricModel
-from motorider_pin.params import ParameterError, load_parameter_set
+from motorider_pin.description.geometry import derived_geometry
+from motorider_pin.description.urdf import urdf_fields, xacro_mapping
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.parametric import ParametricModel
+from motorider_pin.params.sets import ParameterError, load_parameter_set
 
 SEED = [
     (rider, tyre)
@@ -207,7 +207,7 @@ def test_motorider_sweep_parametric_matches_exact(rider, tyre, tmp_path, capsys,
     """``motorider sweep`` with ``method: parametric`` on the seed motorcycle, for every
     rider fidelity and tyre model, equals the exact path at the sampled points to 1e-10."""
     pytest.importorskip("zarr")
-    from motorider_pin import cli
+    import motorider_pin.cli.main as cli
     from motorider_pin.sweep import compute_points, load_grid, open_sweep
 
     base = load_parameter_set("seed-motorcycle")
@@ -280,7 +280,7 @@ def test_twin_constructor_with_parameters_and_its_derivatives(rng):
     gravity equals central differences of Pinocchio on edited models."""
     from conftest import central_difference
 
-    from motorider_pin.symbolic import CasadiTwin, TwinParameters
+    from motorider_pin.model.twin import CasadiTwin, TwinParameters
 
     model = build_vehicle("benchmark").model
     steer, wheel = model.getJointId("steer"), model.getJointId("front_wheel")

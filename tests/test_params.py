@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from motorider_pin.params import (
+from motorider_pin.params.sets import (
     SCHEMAS,
     ParameterError,
     available_sets,

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import motorider_pin as mr
-from motorider_pin.plots import (
+from motorider_pin.viz.plots import (
     MINOR_AMPLITUDE,
     ModeShape,
     mode_shapes,

@@ -11,21 +11,22 @@ import yaml
 from conftest import DATA, FD_ATOL, FD_RTOL, central_difference
 from pinocchio_reference import holonomic_residual
 
-from motorider_pin.cli import main
-from motorider_pin.dynamics import (
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.kkt import (
     constrained_forward_dynamics,
     constraint_rows,
     mechanical_energy,
 )
-from motorider_pin.linear import ReducedDynamics, eigen_sweep
-from motorider_pin.model import _closures, build_vehicle
-from motorider_pin.params import (
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import _closures, build_vehicle
+from motorider_pin.params.sets import (
     ParameterError,
     load_parameter_set,
     parse_parameter_text,
     vehicle_parameters,
 )
 from motorider_pin.rider.posture import build_rider
+from motorider_pin.stability.eigen_sweep import eigen_sweep
 
 FIDELITIES = ("rigid", "upper_body", "biomechanical")
 

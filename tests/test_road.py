@@ -1,4 +1,4 @@
-"""Roads (motorider_pin.road, contact.surface_contact): file checks, flat-road results
+"""Roads (motorider_pin.model.road, contact.surface_contact): file checks, flat-road results
 unchanged, slope and bank as rotated gravity, banked turns, the contact on a profile (exact
 derivatives, on-surface contact), energy over a bump, the ISO 8608 spectrum, the CLI."""
 
@@ -12,15 +12,15 @@ import numpy as np
 import pytest
 from conftest import FD_ATOL, FD_RTOL, REPO, central_difference
 
-from motorider_pin.cli import main
-from motorider_pin.contact import surface_contact
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import ParameterError
-from motorider_pin.road import ISO8608_CLASSES, Road, load_road, parse_road_text
-from motorider_pin.run import SimulationResult
-from motorider_pin.simulate import MANEUVERS, simulate
-from motorider_pin.turning import steady_turn
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.contact import surface_contact
+from motorider_pin.model.road import ISO8608_CLASSES, Road, load_road, parse_road_text
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import ParameterError
+from motorider_pin.simulation.reference import MANEUVERS, simulate
+from motorider_pin.simulation.result import SimulationResult
+from motorider_pin.stability.turning import steady_turn
 
 ROADS = REPO / "examples" / "roads"
 # A 5 mm bump close to the start: the wheels reach it before the passive capsize grows.
@@ -355,7 +355,7 @@ def test_cli_simulate_and_animate_on_a_bump(tmp_path, capsys):
         x, y, z = (result.signals[f"{end}_contact_{a}"] for a in "xyz")
         np.testing.assert_allclose(z, back.surface(x, y), atol=1e-9)
     assert result.signals["front_contact_z"].max() == pytest.approx(0.005, rel=1e-3)
-    from motorider_pin.plots import plot_run
+    from motorider_pin.viz.plots import plot_run
 
     labels = [a.get_ylabel() for a in plot_run(result, tmp_path / "run.png").axes]
     assert {"contact forces [N]", "road height under the wheel [m]"} <= set(labels)
@@ -396,7 +396,7 @@ def test_straight_run_up_a_slope_holds_the_predicted_drive_torque():
     veh = build_vehicle("seed-motorcycle", rider="rigid", road=load_road(ROADS / "slope5.yaml"))
     rd = ReducedDynamics(veh)
     from motorider_pin.control.gains import default_gains_path
-    from motorider_pin.simulate import ControlGains
+    from motorider_pin.simulation.reference import ControlGains
 
     gains = ControlGains.from_file(default_gains_path(veh)).at(10.0)
     run = simulate(rd, MANEUVERS["straight"](), 10.0, 3.0, gains=gains)

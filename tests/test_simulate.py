@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from motorider_pin.cli import main
-from motorider_pin.control.tune import closed_loop, tune
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.simulate import MANEUVERS, ControlGains, Maneuver, simulate
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, Maneuver, simulate
+from motorider_pin.studies.tune import closed_loop, tune
 
 pytestmark = pytest.mark.slow
 
@@ -23,7 +23,7 @@ def seed_rigid():
 
 @pytest.fixture(scope="module")
 def rigid_gains():
-    from motorider_pin.cli import default_gains_path
+    from motorider_pin.cli.main import default_gains_path
 
     # The shipped gains are a schedule in speed: the tests here run at 20 m/s.
     return ControlGains.from_file(
@@ -163,7 +163,7 @@ def test_cli_simulate_writes_the_run(tmp_path, capsys):
 
 
 def test_cli_simulate_without_shipped_gains_is_exit_2(tmp_path, capsys, monkeypatch):
-    import motorider_pin.cli as cli
+    import motorider_pin.cli.main as cli
 
     monkeypatch.setattr(cli, "default_gains_path", lambda vehicle: tmp_path / "none.yaml")
     out = tmp_path / "run.npz"
@@ -249,7 +249,7 @@ def _windows(rule, t, steer_rate, roll_error=None, steady=None):
 def test_divergence_rule_on_analytic_signals():
     """Growing oscillations and drifting errors are caught; decaying, steady and slow
     (period 8 s) oscillations, and growth while the reference moves, are not."""
-    from motorider_pin.simulate import DivergenceRule
+    from motorider_pin.simulation.reference import DivergenceRule
 
     rule = DivergenceRule()
     t = np.arange(0.0, 10.0 + 1e-9, 0.01)
@@ -329,7 +329,7 @@ def test_gains_file_errors(tmp_path):
 
 def test_reproduce_seed_smoke(tmp_path):
     """The seed reproduction writes its page, plots, runs and the comparison table."""
-    from motorider_pin.reproduce import reproduce_seed
+    from motorider_pin.studies.reproduce import reproduce_seed
 
     index = reproduce_seed(
         tmp_path / "seed", fidelities=("rigid",), quick=True, progress=lambda msg: None
@@ -423,7 +423,7 @@ def test_tyre_model_simulation():
 def test_run_file_round_trip(tmp_path, benchmark_reduced):
     """One run type: what simulate saves, SimulationResult.load reads back exactly, and the
     animation's reader hands over the same run."""
-    from motorider_pin.run import SimulationResult
+    from motorider_pin.simulation.result import SimulationResult
     from motorider_pin.viz.animation import load_run
 
     run = simulate(benchmark_reduced, MANEUVERS["passive"](), 0.5, 5.0)
@@ -468,7 +468,7 @@ def test_simulation_and_control_modules_form_no_import_cycle():
                 deps.add(node.module)
         graph[mod] = deps
     watched = {m for m in graph if m.startswith(("motorider_pin.control",))} | {
-        "motorider_pin.simulate", "motorider_pin.run"}
+        "motorider_pin.simulation.reference", "motorider_pin.simulation.result"}
 
     def reaches(start, goal, seen):
         for d in graph.get(start, ()):
@@ -509,7 +509,7 @@ def test_biomechanical_corner_holds_41_deg_within_1_deg():
     from scipy.linalg import expm
 
     from motorider_pin.control.gains import default_gains_path
-    from motorider_pin.control.tune import activation_lags
+    from motorider_pin.studies.tune import activation_lags
 
     veh = build_vehicle("seed-motorcycle", rider="biomechanical")
     rd = ReducedDynamics(veh)
@@ -545,7 +545,7 @@ def test_corner_with_linear_tyres_holds_41_deg(rider):
     lags) stable. With the earlier straight-running gains it was not (+0.76 1/s at 1.3 Hz:
     the front wheel left the road at 5.2 s, rigid rider)."""
     from motorider_pin.control.gains import default_gains_path
-    from motorider_pin.control.tune import spectrum
+    from motorider_pin.studies.tune import spectrum
 
     veh = build_vehicle("seed-motorcycle", rider=rider, tyre="linear")
     rd = ReducedDynamics(veh)

@@ -22,7 +22,7 @@ pytest.importorskip("zarr")
 
 from distributed import Client, LocalCluster
 
-from motorider_pin import cli
+import motorider_pin.cli.main as cli
 from motorider_pin.sweep import (
     GridError,
     SweepGrid,

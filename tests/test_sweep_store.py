@@ -25,7 +25,7 @@ pytest.importorskip("distributed")
 pytest.importorskip("xarray")
 pytest.importorskip("zarr")
 
-from motorider_pin import cli
+import motorider_pin.cli.main as cli
 from motorider_pin.sweep import (
     StoreAccessError,
     StoreDamagedError,
@@ -315,12 +315,14 @@ def _wait_for(path: Path, proc: subprocess.Popen, timeout: float = 120.0) -> Non
     while not path.exists():
         assert proc.poll() is None, proc.communicate()
         assert time.monotonic() < end, "no chunk written in time"
-        time.sleep(0.05)
+        time.sleep(0.01)
 
 
+# Enough work per chunk (about 0.1 s) that a signal sent when the first chunk is done lands
+# while the others are still computed (with 5 speeds the whole sweep could end first).
 LONG_GRID = """\
 model: benchmark
-speeds: 0:10:5
+speeds: 0:10:101
 mode: list
 chunk_size: 1
 parameters:

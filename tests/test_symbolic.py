@@ -29,7 +29,7 @@ import pinocchio as pin
 import pytest
 from conftest import FD_ATOL, FD_RTOL, central_difference
 
-from motorider_pin.symbolic import SUPPORTED_JOINTS, CasadiTwin
+from motorider_pin.model.twin import SUPPORTED_JOINTS, CasadiTwin
 
 TOL = 1e-12
 DERIV_TOL = 1e-10

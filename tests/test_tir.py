@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 from conftest import DATA, FD_ATOL, FD_RTOL, central_difference
 
-from motorider_pin.cli import main
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.mf import MagicFormula, load_magic_formula
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import ParameterError, load_parameter_set, vehicle_parameters
-from motorider_pin.tir import TirError, read_tir
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import ParameterError, load_parameter_set, vehicle_parameters
+from motorider_pin.tyres.magic_formula import MagicFormula, load_magic_formula
+from motorider_pin.tyres.tir import TirError, read_tir
 
 PUBLIC = DATA / "MagicFormula61_Parameters.tir"
 TEXT = PUBLIC.read_text(encoding="utf-8")

@@ -12,9 +12,12 @@ import pytest
 import yaml
 from scipy.linalg import expm
 
-from motorider_pin.cli import main
+from motorider_pin.cli.main import main
 from motorider_pin.control.gains import default_gains_path, shipped_gains_dir
-from motorider_pin.control.tune import (
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.studies.tune import (
     activation_lags,
     closed_loop,
     loop_capacity,
@@ -22,9 +25,6 @@ from motorider_pin.control.tune import (
     spectrum,
     tune_schedule,
 )
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.simulate import MANEUVERS, ControlGains, simulate
 
 RIDERS = ("rigid", "upper_body", "biomechanical")
 TYRES = ("rigid", "linear", "magic_formula")
@@ -295,7 +295,7 @@ def test_settle_and_overshoot_terms(models):
     ``limit_weight * excess^2`` beyond it: just after the step nearly the whole step is
     the error, about 100 times a 1 % tolerance; the turns are operating points only up to
     ``turn_up_to``."""
-    from motorider_pin.control.tune import _limits, _loops, _point_cost
+    from motorider_pin.studies.tune import _limits, _loops, _point_cost
 
     rd = models("rigid", "rigid")
     _, _, g, _ = _shipped("rigid", "rigid")

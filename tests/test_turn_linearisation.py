@@ -5,9 +5,9 @@ Seed motorcycle, rigid rider (and upper body, open loop), linear tyres, the pape
 turn at 20 m/s. The state of the linear model is written in the heading frame (the lateral
 velocity along the rear frame's heading, yaw cyclic); here the heading-frame rates come from
 the simulation's equations in world coordinates by rotating the velocity, not from the
-linear graph's formula. Closed loop: :func:`motorider_pin.control.tune.closed_loop` (ideal
+linear graph's formula. Closed loop: :func:`motorider_pin.studies.tune.closed_loop` (ideal
 steer torque, the speed controller) against the compiled closed loop's right-hand side
-(:func:`motorider_pin.closed_loop.build_closed_loop`) and a perturbed run of it.
+(:func:`motorider_pin.simulation.closed_loop.build_closed_loop`) and a perturbed run of it.
 """
 
 from __future__ import annotations
@@ -18,13 +18,13 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from motorider_pin.closed_loop import build_closed_loop
 from motorider_pin.control.longitudinal import SpeedController
-from motorider_pin.control.tune import closed_loop
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.simulate import ControlGains, corner
-from motorider_pin.turning import linearise_turn, steady_turn
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.closed_loop import build_closed_loop
+from motorider_pin.simulation.reference import ControlGains, corner
+from motorider_pin.stability.turning import linearise_turn, steady_turn
+from motorider_pin.studies.tune import closed_loop
 
 V, ROLL = 20.0, math.radians(41.0)
 

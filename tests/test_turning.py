@@ -12,9 +12,10 @@ from conftest import central_difference
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from motorider_pin.linear import ReducedDynamics, eigen_sweep
-from motorider_pin.model import build_vehicle
-from motorider_pin.turning import (
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.stability.eigen_sweep import eigen_sweep
+from motorider_pin.stability.turning import (
     SteadyTurn,
     TurnEquations,
     linearise_turn,

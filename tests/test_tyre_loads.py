@@ -17,13 +17,13 @@ import pinocchio as pin
 import pytest
 from conftest import DATA, central_difference
 
-from motorider_pin.cli import main
-from motorider_pin.closed_loop import plant_sx
-from motorider_pin.contact import contact_offset
-from motorider_pin.linear import ReducedDynamics
-from motorider_pin.model import build_vehicle
-from motorider_pin.turning import linearise_turn, steady_turn
-from motorider_pin.tyres import solve_dynamic_loads
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.contact import contact_offset
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.simulation.closed_loop import plant_sx
+from motorider_pin.stability.turning import linearise_turn, steady_turn
+from motorider_pin.tyres.laws import solve_dynamic_loads
 
 SETS = Path(__file__).resolve().parents[1] / "motorider_pin" / "data"
 V = 20.0
@@ -114,8 +114,8 @@ def test_loop_is_solved_to_rounding(tir_dynamic, rng):
 def test_newton_converges_where_the_coupling_is_strong():
     """solve_dynamic_loads on a law with a load-dependent moment and a coupling J far
     stronger than a machine's: the residual is rounding."""
-    from motorider_pin.mf import load_magic_formula
-    from motorider_pin.tyres import TyreModel
+    from motorider_pin.tyres.laws import TyreModel
+    from motorider_pin.tyres.magic_formula import load_magic_formula
 
     mf = load_magic_formula(DATA / "MagicFormula61_Parameters.tir")
     law = TyreModel("magic_formula", 1.0, 1.0, 0.1, 0.0, 0.0, mf=mf)
@@ -303,7 +303,7 @@ def _slip_set(tmp_path, stiffness: float) -> Path:
 
 
 def _fitted_law(kind: str = "magic_formula"):
-    from motorider_pin.tyres import TyreModel
+    from motorider_pin.tyres.laws import TyreModel
 
     return TyreModel(
         kind,
@@ -324,8 +324,8 @@ def _fitted_law(kind: str = "magic_formula"):
 
 
 def _tir_law():
-    from motorider_pin.mf import load_magic_formula
-    from motorider_pin.tyres import TyreModel
+    from motorider_pin.tyres.laws import TyreModel
+    from motorider_pin.tyres.magic_formula import load_magic_formula
 
     mf = load_magic_formula(DATA / "MagicFormula61_Parameters.tir")
     return TyreModel("magic_formula", 1.0, 1.0, 0.1, 0.0, 0.0, mf=mf)
@@ -413,7 +413,7 @@ def test_slip_model_states_and_straight_running(tmp_path):
     # the loads are the rolling model's at rest
     np.testing.assert_allclose(rd.normal_loads, _seed("static").normal_loads, rtol=1e-12)
     # the sweep names the lateral modes as rolling does (energy shares with F_x states)
-    from motorider_pin.linear import eigen_sweep
+    from motorider_pin.stability.eigen_sweep import eigen_sweep
 
     labels = set(eigen_sweep(rd, np.array([10.0, 30.0])).labels)
     assert {"weave", "wobble", "capsize"} <= labels
@@ -468,7 +468,7 @@ def test_braking_run_tends_to_rolling_at_first_order(tmp_path):
     the slip model's roll history approaches the rolling model's, tenfold per decade of
     longitudinal stiffness. (With the magic formula the friction ellipse takes lateral grip
     away under braking, which rolling does not model: no such limit.)"""
-    from motorider_pin.simulate import Maneuver, simulate
+    from motorider_pin.simulation.reference import Maneuver, simulate
 
     brake = Maneuver(
         "brake",
@@ -496,7 +496,7 @@ def _seed_linear(path) -> ReducedDynamics:
 
 
 def test_slip_option_errors(tmp_path, capsys):
-    from motorider_pin.params import ParameterError
+    from motorider_pin.params.sets import ParameterError
 
     with pytest.raises(ParameterError, match="tyre_slip: combined needs the longitudinal"):
         build_vehicle("seed-motorcycle", tyre="magic_formula", tyre_slip="combined")
@@ -524,7 +524,7 @@ def test_steady_turn_with_slip_tends_to_rolling_at_first_order(tmp_path):
 def test_parametric_slip_model_matches_an_exact_build(tmp_path):
     """Graphs built once (ParametricModel) at another longitudinal stiffness: the same
     linearisation as a model built at that point."""
-    from motorider_pin.parametric import ParametricModel
+    from motorider_pin.model.parametric import ParametricModel
 
     def build(C):
         return build_vehicle(

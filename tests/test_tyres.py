@@ -11,11 +11,12 @@ import pytest
 import yaml
 from conftest import DATA, FD_ATOL, FD_RTOL, central_difference
 
-from motorider_pin.cli import main
-from motorider_pin.linear import ReducedDynamics, eigen_sweep
-from motorider_pin.model import build_vehicle
-from motorider_pin.params import load_parameter_set, parse_parameter_text, vehicle_parameters
-from motorider_pin.tyres import TyreModel
+from motorider_pin.cli.main import main
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import load_parameter_set, parse_parameter_text, vehicle_parameters
+from motorider_pin.stability.eigen_sweep import eigen_sweep
+from motorider_pin.tyres.laws import TyreModel
 
 TYRES = {
     "rear_cornering_stiffness": 15000.0,

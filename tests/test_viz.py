@@ -26,7 +26,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import motorider_pin.cli as mcli
+import motorider_pin.cli.main as mcli
 from motorider_pin.viz import scene as vscene
 from motorider_pin.viz.animation import (
     MIN_PLAYBACK_PERIOD,
@@ -535,7 +535,7 @@ def test_run_columns_follow_names(tmp_path, good_run, benchmark_vehicle):
 # ---------------------------------------------------------------------------- CLI
 @pytest.fixture
 def cli(monkeypatch, capsys):
-    monkeypatch.setattr(mcli, "_COMMAND_MODULES", ("motorider_pin.viz.cli",))
+    monkeypatch.setattr(mcli, "_COMMAND_MODULES", ("motorider_pin.cli.viz",))
 
     def run(*args):
         code = mcli.main([str(a) for a in args])
@@ -637,7 +637,7 @@ def test_cli_bad_input_exit_2(cli, tmp_path, args, pattern):
 def test_register_cli_on_a_fresh_parser():
     import argparse
 
-    from motorider_pin.viz.cli import register_cli
+    from motorider_pin.cli.viz import register_cli
 
     parser = argparse.ArgumentParser(prog="t")
     register_cli(parser.add_subparsers(dest="command"))

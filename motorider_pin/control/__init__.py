@@ -1,9 +1,9 @@
 """Control: PID laws, the rider's loop table (seed paper Eq. 9-12), the neural command and
 steering through the arms."""
 
-from .loops import LOOPS, Loop, active_loops
-from .neural import NeuralCommand, NeuralOutput, allocate_activations
-from .pid import PID, PIDOutput, PIDState
+from motorider_pin.control.loops import LOOPS, Loop, active_loops
+from motorider_pin.control.neural import NeuralCommand, NeuralOutput, allocate_activations
+from motorider_pin.control.pid import PID, PIDOutput, PIDState
 
 __all__ = [
     "LOOPS",

@@ -6,7 +6,7 @@ The biomechanical rider's hands are closed on the grips; each arm has a spherica
 (roll, pitch, yaw) and an elbow. The closures make the shoulder roll/pitch and the elbow
 dependent coordinates: for fixed trunk and shoulder yaw (the arm's swivel), the steer angle
 ``delta`` sets them, ``dq_arm = S_arm,delta d delta`` with ``S`` the null-space map of the
-constraints (:attr:`motorider_pin.linear.ReducedDynamics.velocity`).
+constraints (:attr:`motorider_pin.dynamics.reduced.ReducedDynamics.velocity`).
 
 **Muscles and joints.** Arm26's six muscles per arm (:func:`~motorider_pin.rider.groups.
 arm_group`): brachialis and the lateral and medial triceps cross the elbow; biceps (long,
@@ -59,9 +59,9 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from ..linear import ReducedDynamics
-from ..rider.groups import _ELBOW_CENTER, _SHOULDER_AXIS, arm_group
-from .neural import NeuralCommand
+from motorider_pin.control.neural import NeuralCommand
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.rider.groups import _ELBOW_CENTER, _SHOULDER_AXIS, arm_group
 
 __all__ = ["ArmSteering", "arm_element", "arm_steering", "equilibrium_configuration",
            "steer_direction"]

@@ -1,7 +1,7 @@
 """The shipped controller gains: where the gains file of a model and rider lives.
 
 ``motorider_pin/data/gains/<model>-<rider>-<tyre>.yaml``, made with ``motorider tune``
-and read with :meth:`motorider_pin.simulate.ControlGains.from_file`.
+and read with :meth:`motorider_pin.simulation.reference.ControlGains.from_file`.
 """
 
 from __future__ import annotations

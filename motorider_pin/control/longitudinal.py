@@ -16,8 +16,9 @@ with ``m_eff`` the machine's effective mass in straight running (kinetic energy
   of the braking force on the front wheel: front brake torque ``-front_share B r_F / r_R``,
   rear brake torque ``-(1 - front_share) B`` (both oppose forward spin).
 
-The same function works on floats (the Python loop of :mod:`motorider_pin.simulate`) and on
-CasADi expressions (the compiled loop of :mod:`motorider_pin.closed_loop`).
+The same function works on floats (the Python loop of :mod:`motorider_pin.simulation.reference`)
+and on
+CasADi expressions (the compiled loop of :mod:`motorider_pin.simulation.closed_loop`).
 """
 
 from __future__ import annotations
@@ -89,7 +90,7 @@ class SpeedController:
     @classmethod
     def of(cls, rd, gains) -> SpeedController:
         """The controller of the reduced dynamics ``rd`` with ``gains``
-        (:class:`~motorider_pin.simulate.ControlGains`)."""
+        (:class:`~motorider_pin.simulation.reference.ControlGains`)."""
         vp = rd.vehicle.vp
         return cls(gains.speed_kp, gains.speed_ki, gains.speed_brake_front_share,
                    gains.speed_drive_torque_max, gains.speed_brake_torque_max, effective_mass(rd),

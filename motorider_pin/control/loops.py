@@ -1,5 +1,5 @@
 """The rider's control loops, the seed paper's Eq. (9)-(12): one table, read by the
-simulation (:mod:`motorider_pin.simulate`) and the gain search (:mod:`.tune`).
+simulation (:mod:`motorider_pin.simulation.reference`) and the gain search (:mod:`.tune`).
 
 Each loop is a PID (derivative on the measurement) acting on one rider coordinate, the first
 of its candidates the model has:
@@ -64,7 +64,7 @@ check each against the printed equation, ``tests/paper_controllers.py``):
   do not depend on ``b``; it shapes only the answer to the reference. Measured on the seed
   motorcycle with linear tyres (the rigid rider's shipped feedback gains at 20 m/s, a roll
   step in the exact linearisation, slow activation lag): overshoot 42 % with ``b = 1``,
-  16 % with 0.5. :func:`~motorider_pin.control.tune.setpoint_weights` chooses
+  16 % with 0.5. :func:`~motorider_pin.studies.tune.setpoint_weights` chooses
   ``b`` after the feedback gains: on the same step cost, then on the simulated corner.
 * SI units throughout: angles in rad, rates in rad/s, torques in N m, forces in N; e.g.
   ``K_strp`` in N m/rad, ``K_strI`` in N m/(rad s), ``K_strD`` in N m s/rad.

@@ -34,8 +34,12 @@ from typing import Literal
 
 import numpy as np
 
-from ..rider.groups import MuscleGroup
-from ..rider.muscles import ActivationDynamics, elastic_fiber_velocity, rigid_tendon_state
+from motorider_pin.rider.groups import MuscleGroup
+from motorider_pin.rider.muscles import (
+    ActivationDynamics,
+    elastic_fiber_velocity,
+    rigid_tendon_state,
+)
 
 __all__ = ["NeuralCommand", "NeuralOutput", "allocate_activations"]
 

@@ -67,8 +67,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from .muscles import MuscleActuator, MuscleParameters, Thelen2003Curves
-from .paths import JointCrossingPath, MultiJointPath, Vector, WrapCylinder, rotate
+from motorider_pin.rider.muscles import MuscleActuator, MuscleParameters, Thelen2003Curves
+from motorider_pin.rider.paths import (
+    JointCrossingPath,
+    MultiJointPath,
+    Vector,
+    WrapCylinder,
+    rotate,
+)
 
 __all__ = [
     "BIARTICULAR",

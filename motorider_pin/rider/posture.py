@@ -25,7 +25,7 @@ proximal joint, so each joint axis is given in world axes (REP-103).
 A joint's spring has its rest position at the design posture, and a constant preload equal
 to the gravity load there (computed when the model is built), so the design posture is a
 static equilibrium of the rider: the passive elements "hold posture". Suspension sag then
-moves the rider a little; :mod:`motorider_pin.linear` solves that equilibrium.
+moves the rider a little; :mod:`motorider_pin.dynamics.reduced` solves that equilibrium.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .anthropometry import (
+from motorider_pin.rider.anthropometry import (
     DE_LEVA_MALE,
     HEAD_TO_C7,
     REFERENCE_STATURE,

@@ -23,13 +23,14 @@ or, for uniform random samples (``mode: random`` is implied by ``sample:``)::
         mB: [70.0, 100.0]
 
 Every grid point is one :func:`motorider_pin.build_vehicle` with the point's overrides, its
-:class:`~motorider_pin.linear.ReducedDynamics` and :func:`~motorider_pin.linear.eigen_sweep`:
+:class:`~motorider_pin.dynamics.reduced.ReducedDynamics` and
+:func:`~motorider_pin.stability.eigen_sweep.eigen_sweep`:
 the results are those of ``motorider eigen MODEL --set ...`` at that point, bit for bit.
 
 The grid is validated completely before any work (:func:`load_grid`); every problem is a
 :class:`GridError` (a :class:`~motorider_pin.errors.UsageError`) or a
-:class:`~motorider_pin.params.ParameterError` whose message is one line naming the grid file
-and line. A point whose parameters break a rule of :mod:`motorider_pin.params` (say, wheels
+:class:`~motorider_pin.params.sets.ParameterError` whose message is one line naming the grid file
+and line. A point whose parameters break a rule of :mod:`motorider_pin.params.sets` (say, wheels
 that overlap) is not an error: it is recorded in the store with status ``invalid`` and the
 rule's message.
 
@@ -134,11 +135,11 @@ Methods
     ``motorider eigen`` does: about 0.12 s of processor time per point (21 speeds),
     mostly building the CasADi graphs.
 ``parametric``
-    The base model's :class:`~motorider_pin.linear.ReducedDynamics` built once per worker
+    The base model's :class:`~motorider_pin.dynamics.reduced.ReducedDynamics` built once per worker
     with its parameter-dependent numbers as graph inputs
-    (:class:`~motorider_pin.parametric.ParametricModel`: URDF joint origins, link inertials
+    (:class:`~motorider_pin.model.parametric.ParametricModel`: URDF joint origins, link inertials
     and rider joint axes, gravity, contact radii, passive matrices, hand closures, tyre
-    laws), evaluated at every point by :meth:`~motorider_pin.linear.ReducedDynamics.at`:
+    laws), evaluated at every point by :meth:`~motorider_pin.dynamics.reduced.ReducedDynamics.at`:
     the Python pipeline up to the xacro mapping per point, no xacro, URDF, Pinocchio model
     or graph. Every model: riders of each fidelity, suspension, tyre models. Equal to
     ``exact`` to rounding (tests check 1e-10), not bit for bit. A point whose description
@@ -159,9 +160,17 @@ import threading
 from collections.abc import Iterator
 from typing import Any
 
-from .grid import CRITICAL, MAX_STABLE_RANGES, METHODS, GridError, SweepGrid, load_grid, parse_grid
-from .points import PointResults, compute_points
-from .store import (
+from motorider_pin.sweep.grid import (
+    CRITICAL,
+    MAX_STABLE_RANGES,
+    METHODS,
+    GridError,
+    SweepGrid,
+    load_grid,
+    parse_grid,
+)
+from motorider_pin.sweep.points import PointResults, compute_points
+from motorider_pin.sweep.store import (
     ChunkDamage,
     StoreAccessError,
     StoreCheck,

@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..errors import UsageError
-from ..formats import did_you_mean, finite_number, parse_speeds, yaml_syntax_error
-from ..params import (
+from motorider_pin.errors import UsageError
+from motorider_pin.formats import did_you_mean, finite_number, parse_speeds, yaml_syntax_error
+from motorider_pin.params.sets import (
     OPTIONS,
     ParameterError,
     ParameterSet,
@@ -292,7 +292,7 @@ def load_grid(path: str | Path) -> SweepGrid:
     ------
     GridError
         If the file cannot be read or breaks a rule (message: one line with file and line).
-    motorider_pin.params.ParameterError
+    motorider_pin.params.sets.ParameterError
         If the model cannot be loaded.
     """
     path = Path(path)
@@ -325,7 +325,7 @@ def parse_grid(text: str, origin: str = "<grid>", base_dir: Path | None = None) 
 
     Raises
     ------
-    GridError, motorider_pin.params.ParameterError
+    GridError, motorider_pin.params.sets.ParameterError
         One line naming the file, line and problem.
     """
     root = _read_nodes(text, origin)

@@ -12,12 +12,13 @@ from typing import Any
 
 import numpy as np
 
-from ..linear import ReducedDynamics, eigen_sweep
-from ..model import build_vehicle
-from ..modes import ModalRates
-from ..parametric import ParametricModel
-from ..params import ParameterError, ParameterSet, load_parameter_set
-from .grid import CRITICAL, MAX_STABLE_RANGES, METHODS, _strip_set
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.model.parametric import ParametricModel
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import ParameterError, ParameterSet, load_parameter_set
+from motorider_pin.stability.eigen_sweep import eigen_sweep
+from motorider_pin.stability.modes import ModalRates
+from motorider_pin.sweep.grid import CRITICAL, MAX_STABLE_RANGES, METHODS, _strip_set
 
 
 @dataclass(frozen=True)
@@ -115,7 +116,7 @@ def compute_points(
     method : {'exact', 'parametric'}
         ``exact``: :func:`build_vehicle` + :class:`ReducedDynamics` per point, bit for bit
         ``motorider eigen``; ``parametric``: the base set's ``ReducedDynamics`` with a
-        :class:`~motorider_pin.parametric.ParametricModel`, built once per process, at
+        :class:`~motorider_pin.model.parametric.ParametricModel`, built once per process, at
         each point (:meth:`ReducedDynamics.at`).
     n_modes : int, optional
         Number of modes (states), used when no point is valid (else the base model is built

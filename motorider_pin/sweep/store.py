@@ -21,16 +21,13 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
-from ..errors import UsageError
-from ..io import check_folder_writable
-from ..linear import ReducedDynamics
-from ..model import build_vehicle
-from ..params import (
-    SCHEMAS,
-    ParameterSet,
-)
-from .grid import (
+from motorider_pin import __version__
+from motorider_pin.dynamics.reduced import ReducedDynamics
+from motorider_pin.errors import UsageError
+from motorider_pin.io import check_folder_writable
+from motorider_pin.model.vehicle import build_vehicle
+from motorider_pin.params.sets import SCHEMAS, ParameterSet
+from motorider_pin.sweep.grid import (
     _FORMAT,
     CRITICAL,
     DEFAULT_CHUNK_SIZE,
@@ -39,7 +36,7 @@ from .grid import (
     SweepGrid,
     load_grid,
 )
-from .points import PointResults, _parametric_for, compute_points
+from motorider_pin.sweep.points import PointResults, _parametric_for, compute_points
 
 
 @dataclass(frozen=True)
@@ -125,7 +122,7 @@ _POINT_VARS: dict[str, tuple[tuple[str, ...], str, Any, str, str]] = {
 
 def _schema(pset: ParameterSet) -> Mapping[str, Any]:
     """Unit and description of each parameter of a set (its convention's schema)."""
-    from .. import params
+    import motorider_pin.params.sets as params
 
     schema_of = getattr(params, "schema_of", None)
     if schema_of is not None:
@@ -821,7 +818,7 @@ def base_parameter_set(ds: Any) -> ParameterSet:
 
     Raises
     ------
-    motorider_pin.params.ParameterError
+    motorider_pin.params.sets.ParameterError
         If the stored values break a rule of this version's parameter checks.
     """
     model = json.loads(ds.attrs["grid"])["model"]

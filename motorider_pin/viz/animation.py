@@ -15,12 +15,12 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ..io import native_stderr_silenced
-from ..params import ParameterError
-from ..road import Road, parse_road_text
-from ..run import RUN_KEYS, RunFileError, SimulationResult
-from .scene import FPS, SceneAnimation, scene_html, visual_model
-from .snapshot import write_html
+from motorider_pin.io import native_stderr_silenced
+from motorider_pin.model.road import Road, parse_road_text
+from motorider_pin.params.sets import ParameterError
+from motorider_pin.simulation.result import RUN_KEYS, RunFileError, SimulationResult
+from motorider_pin.viz.scene import FPS, SceneAnimation, scene_html, visual_model
+from motorider_pin.viz.snapshot import write_html
 
 __all__ = [
     "RUN_KEYS",
@@ -92,7 +92,8 @@ def load_run(path: str | Path) -> Run:
     path : str or pathlib.Path
         NPZ with ``t`` [s], shape (n,); ``q``, shape (n, nq); ``q_names``, nq strings (joint
         names of the model); ``urdf``, the URDF text (a 0-d string array). Read by
-        :meth:`motorider_pin.run.SimulationResult.load` (``allow_pickle=False``): the rest
+        :meth:`motorider_pin.simulation.result.SimulationResult.load` (``allow_pickle=False``): the
+        rest
         of a simulated run (speeds, signals, status) comes along as :attr:`Run.result`.
 
     Raises
@@ -192,7 +193,7 @@ def animate_run(
         Output file, written atomically.
     package_dirs : sequence of path, optional
         Folders searched for mesh files named by the URDF.
-    road : motorider_pin.road.Road, optional
+    road : motorider_pin.model.road.Road, optional
         The road to draw as the ground (default: the road the run file keeps, if any).
 
     Returns
@@ -281,11 +282,11 @@ def _oscillates(lam: complex) -> bool:
 
 
 def _pick_mode(rd, label: str, speed: float) -> tuple[complex, np.ndarray]:
-    from ..linear import eigen_sweep
+    from motorider_pin.stability.eigen_sweep import eigen_sweep
 
     sweep = eigen_sweep(rd, np.array([speed, speed + 1.0]))
     try:
-        # The one rule (motorider_pin.modes.mode_column): of a pair the root with Im > 0
+        # The one rule (motorider_pin.stability.modes.mode_column): of a pair the root with Im > 0
         # (its conjugate gives the same motion); of real roots the least stable.
         j = sweep.column(label, speed)
     except KeyError:

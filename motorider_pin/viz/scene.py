@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..road import Road
+from motorider_pin.model.road import Road
 
 __all__ = [
     "MANIFEST_ID",
@@ -333,7 +333,7 @@ def _viewer() -> Iterator[Any]:
     """A ``meshcat.Visualizer`` on a private loopback-only server, stopped on exit."""
     meshcat = _import_meshcat()
 
-    from ._server import start
+    from motorider_pin.viz._server import start
 
     proc, zmq_url = start()
     vis = None
@@ -491,7 +491,7 @@ def scene_html(
     model_visible : bool
         False hides the model and keeps everything else (ground, camera, lights): the
         reference image for visual tests.
-    road : motorider_pin.road.Road, optional
+    road : motorider_pin.model.road.Road, optional
         Draw its surface as the ground (with a profile; the scene is in the road frame) and
         describe it in the manifest (``road``).
 

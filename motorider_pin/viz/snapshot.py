@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io import atomic_write
-from ..model import Vehicle
-from .scene import scene_html, visual_model
+from motorider_pin.io import atomic_write
+from motorider_pin.model.vehicle import Vehicle
+from motorider_pin.viz.scene import scene_html, visual_model
 
 __all__ = ["snapshot_html", "write_html", "write_snapshot"]
 

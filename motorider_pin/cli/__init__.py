@@ -1,0 +1,2 @@
+"""The ``motorider`` command line: one module per family of commands.
+"""

@@ -1,0 +1,3 @@
+"""Simulation: the compiled closed loop, the Python reference loop, the seat coupling and the
+run file.
+"""

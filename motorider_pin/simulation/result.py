@@ -1,0 +1,199 @@
+"""The run file: one type, :class:`SimulationResult`, written by the simulation
+(:meth:`SimulationResult.save`) and read back by :meth:`SimulationResult.load` (the 3-D
+animation, analyses)."""
+
+from __future__ import annotations
+
+import math
+import zipfile
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from motorider_pin.io import atomic_write
+
+__all__ = ["RUN_KEYS", "RunFileError", "SimulationResult"]
+
+#: Keys every run file has (the rest is optional on reading).
+RUN_KEYS = ("t", "q", "q_names", "urdf")
+
+
+class RunFileError(ValueError):
+    """A run file that cannot be read: one line naming the file and the problem."""
+
+
+def _one_line(text: object) -> str:
+    return " ".join(str(text).split())
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """A simulated run (SI units; see :meth:`save` for the file layout).
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Output times [s].
+    q, v : ndarray, shape (n, nv)
+        Coordinates [m, rad] and speeds [m/s, rad/s].
+    tau : ndarray, shape (n, nv)
+        Applied joint forces (controllers, disturbances, throttle) [N m, N].
+    energy : ndarray, shape (n,)
+        Kinetic + gravitational + spring energy [J].
+    constraint_residual : ndarray, shape (n,)
+        Largest holonomic residual before projection [m, -].
+    signals : dict of str to ndarray
+        Controller and muscle signals, normal loads, tyre forces, speed.
+    completed : bool
+        Whether the run reached its end time.
+    status : str
+        ``completed``, or what ended the run and when, one line (``capsize at t = ...``,
+        ``contact loss ...``, ``diverged at t = ...``, ``failed at t = ...``).
+    outcome : str
+        The kind: ``completed``, ``capsize``, ``contact_loss``, ``diverged`` or
+        ``integrator_failure``.
+    end_time : float
+        Time the run ended [s] (its last sample).
+    road : str
+        The road the run was simulated on, as a road file (YAML, :mod:`motorider_pin.model.road`;
+        ``motorider animate`` draws it); empty on flat ground.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    q_names: tuple[str, ...]
+    tau: np.ndarray
+    energy: np.ndarray
+    constraint_residual: np.ndarray
+    signals: Mapping[str, np.ndarray]
+    urdf: str
+    completed: bool
+    status: str
+    outcome: str = "completed"
+    end_time: float = math.nan
+    road: str = ""
+
+    @property
+    def signal_names(self) -> tuple[str, ...]:
+        """Names of the recorded signals."""
+        return tuple(self.signals)
+
+    def save(self, path: str | Path) -> None:
+        """Write the run as NPZ, atomically: ``t, q, v, q_names, v_names, tau, energy,
+        constraint_residual, urdf, status, outcome, end_time, completed``, ``road`` (on a road)
+        and ``signal_<name>`` arrays."""
+        arrays = {
+            "t": self.t,
+            "q": self.q,
+            "v": self.v,
+            "q_names": np.array(self.q_names),
+            "v_names": np.array(self.q_names),
+            "tau": self.tau,
+            "energy": self.energy,
+            "constraint_residual": self.constraint_residual,
+            "urdf": np.array(self.urdf),
+            "status": np.array(self.status),
+            "outcome": np.array(self.outcome),
+            "end_time": np.array(self.end_time),
+            "completed": np.array(self.completed),
+        }
+        if self.road:
+            arrays["road"] = np.array(self.road)
+        arrays.update({f"signal_{k}": np.asarray(v) for k, v in self.signals.items()})
+        atomic_write(path, lambda fh: np.savez_compressed(fh, **arrays))
+
+    @classmethod
+    def load(cls, path: str | Path) -> SimulationResult:
+        """Read a run file written by :meth:`save` (or a minimal one: ``t, q, q_names,
+        urdf``; absent arrays read as NaN, an absent status as ``completed``).
+
+        Checks what needs no model: the file is an NPZ archive (read with
+        ``allow_pickle=False``) with the keys :data:`RUN_KEYS`; ``t`` finite and strictly
+        increasing, shape (n,), n >= 2; ``q_names`` distinct strings; ``q`` finite, shape
+        (n, len(q_names)); ``urdf`` a 0-d string array.
+
+        Raises
+        ------
+        RunFileError
+            (a ``ValueError``) with one line naming the file and the problem.
+        """
+        path = Path(path)
+        where = f"run file '{path}'"
+        if not path.is_file():
+            raise RunFileError(f"{where} does not exist")
+        try:
+            npz = np.load(path, allow_pickle=False)
+        except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+            raise RunFileError(f"{where}: not a readable NPZ file ({_one_line(exc)})") from None
+        if not isinstance(npz, np.lib.npyio.NpzFile):
+            raise RunFileError(f"{where}: not an NPZ archive (it holds a single array)")
+        try:
+            with npz:
+                missing = [k for k in RUN_KEYS if k not in npz.files]
+                if missing:
+                    raise RunFileError(
+                        f"{where}: missing key(s) {', '.join(missing)} (a run needs "
+                        f"{', '.join(RUN_KEYS)}; found {', '.join(npz.files) or 'none'})"
+                    )
+                arrays = {k: npz[k] for k in npz.files}
+        except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+            if isinstance(exc, RunFileError):
+                raise
+            raise RunFileError(f"{where}: not a readable NPZ file ({_one_line(exc)})") from None
+        t, q, names, urdf = (arrays[k] for k in RUN_KEYS)
+        if t.ndim != 1 or t.size < 2 or not np.issubdtype(t.dtype, np.number):
+            raise RunFileError(
+                f"{where}: 't' must be numbers with shape (n,), n >= 2; got {t.shape}")
+        t = t.astype(float)
+        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise RunFileError(f"{where}: 't' must be finite and strictly increasing")
+        if names.ndim != 1 or names.dtype.kind not in "US":
+            raise RunFileError(f"{where}: 'q_names' must be a 1-D array of strings")
+        q_names = tuple(str(n) for n in names.astype(str))
+        if len(set(q_names)) != len(q_names):
+            dup = sorted({n for n in q_names if q_names.count(n) > 1})
+            raise RunFileError(
+                f"{where}: repeated coordinate name(s) {', '.join(dup)} in 'q_names'")
+        shape = (t.size, len(q_names))
+        if q.ndim != 2 or q.shape != shape or not np.issubdtype(q.dtype, np.number):
+            raise RunFileError(
+                f"{where}: 'q' must have shape (len(t), len(q_names)) = "
+                f"({t.size}, {len(q_names)}); got {q.shape}"
+            )
+        q = q.astype(float)
+        if not np.all(np.isfinite(q)):
+            raise RunFileError(f"{where}: 'q' has non-finite values")
+        if urdf.ndim != 0 or urdf.dtype.kind not in "US":
+            raise RunFileError(f"{where}: 'urdf' must be the URDF text (a 0-d string array)")
+
+        def optional(key: str, shape: tuple[int, ...]) -> np.ndarray:
+            value = arrays.get(key)
+            if value is None:
+                return np.full(shape, np.nan)
+            if value.shape != shape or not np.issubdtype(value.dtype, np.number):
+                raise RunFileError(f"{where}: '{key}' must be numbers of shape {shape}")
+            return value.astype(float)
+
+        status = str(arrays.get("status", "completed"))
+        completed = bool(arrays.get("completed", status == "completed"))
+        outcome = str(arrays.get("outcome", "completed" if completed else "unknown"))
+        return cls(
+            t=t,
+            q=q,
+            v=optional("v", shape),
+            q_names=q_names,
+            tau=optional("tau", shape),
+            energy=optional("energy", (t.size,)),
+            constraint_residual=optional("constraint_residual", (t.size,)),
+            signals={k.removeprefix("signal_"): optional(k, (t.size,))
+                     for k in arrays if k.startswith("signal_")},
+            urdf=str(urdf),
+            completed=completed,
+            status=status,
+            outcome=outcome,
+            end_time=float(arrays.get("end_time", t[-1])),
+            road=str(arrays.get("road", "")),
+        )

@@ -1,0 +1,3 @@
+"""Linear stability: eigen-sweeps against speed, mode tracking and naming by energy, steady
+turns and quasi-steady braking.
+"""

@@ -1,0 +1,2 @@
+"""Studies built on simulation and stability: gain tuning and the seed paper's reproduction.
+"""
