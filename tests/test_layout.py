@@ -24,6 +24,14 @@ STAGES = (
     "control", "simulation", "facade", "viz", "studies", "sweep", "cli",
 )
 BASE = ("errors", "io", "formats")
+#: The only imports of a higher stage: a result's ``plot`` method hands off to the plotting
+#: module, imported inside the method when a plot is asked for (as python-control's
+#: ``TimeResponseData.plot`` does), so that results plot themselves while nothing below viz/
+#: loads Matplotlib.
+HAND_OFFS = {
+    (f"{PACKAGE}.stability.eigen_sweep", f"{PACKAGE}.viz.plots"),
+    (f"{PACKAGE}.simulation.result", f"{PACKAGE}.viz.plots"),
+}
 #: Limits of the layout (issue "one law, one home"): top-level modules and folders of the
 #: package, and levels of the import graph between them.
 MAX_ROOMS = 18
@@ -63,6 +71,10 @@ def _imports() -> dict[str, set[str]]:
             ):
                 targets = [node.args[0].value]
             edges[name].update(t for t in targets if t in modules and t != name)
+    # A hand-off (HAND_OFFS) is a call-time import of a higher stage, not a dependency of the
+    # module: it is checked by test_hand_offs_are_function_level_only, not drawn as an edge.
+    for source, target in HAND_OFFS:
+        edges[source].discard(target)
     return edges
 
 
@@ -133,6 +145,19 @@ def _upward(edges: dict[str, set[str]]) -> list[str]:
 
 def test_stages_import_only_stages_below():
     assert _upward(_imports()) == []
+
+
+def test_hand_offs_are_function_level_only():
+    """A hand-off is an import inside a function, never at module level, and it exists."""
+    for source, target in HAND_OFFS:
+        path = _modules()[source][0]
+        text = path.read_text(encoding="utf-8")
+        assert f"from {target} import" in text, (source, target)
+        top = ast.parse(text).body
+        names = {a.name for n in top if isinstance(n, ast.Import) for a in n.names} | {
+            n.module for n in top if isinstance(n, ast.ImportFrom)
+        }
+        assert target not in names, source
 
 
 def test_import_levels():

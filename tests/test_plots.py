@@ -152,3 +152,62 @@ def test_fidelity_comparison_bad_input(tmp_path, sweep, n_models, labels, patter
     with pytest.raises(ValueError, match=pattern):
         plot_fidelity_comparison({f"m{k}": sweep for k in range(n_models)}, out, labels=labels)
     assert not list(tmp_path.iterdir())
+
+
+def test_sweep_plots_itself(tmp_path, sweep):
+    import matplotlib.pyplot as plt
+
+    fig = sweep.plot(path=tmp_path / "s.png", title="benchmark")
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+    names = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert {"weave", "capsize", "castor"} <= set(names)
+    # Into given axes: the real part's lines are the sweep's branches.
+    _, axes = plt.subplots(1, 3)
+    sweep.plot(ax=axes)
+    re_lines = axes[0].get_lines()
+    drawn = {tuple(np.round(line.get_ydata(), 12)) for line in re_lines}
+    for j in range(sweep.eigenvalues.shape[1]):
+        assert tuple(np.round(sweep.eigenvalues[:, j].real, 12)) in drawn
+    plt.close("all")
+
+
+def test_legend_groups_the_riders_modes_only_when_there_are_many():
+    from motorider_pin.viz.plots import MAX_LEGEND_NAMES, legend_groups
+
+    few = ["weave", "capsize", "rider legs", "rider legs 2"]
+    assert legend_groups(few) == {n: n for n in few}
+    many = ["weave", "weave 2", "capsize", "wobble", "rider head/castor 2",
+            "rider lower body/weave", "rider legs",
+            *(f"rider legs {k}" for k in range(2, MAX_LEGEND_NAMES))]
+    groups = legend_groups(many)
+    assert groups["weave 2"] == "weave 2" and groups["wobble"] == "wobble"
+    assert groups["rider head/castor 2"] == "rider head"
+    assert groups["rider lower body/weave"] == "rider lower body"
+    assert {groups[f"rider legs {k}"] for k in range(2, MAX_LEGEND_NAMES)} == {"rider legs"}
+
+
+def test_biomechanical_sweep_legend_is_short(tmp_path):
+    bio = mr.eigen_sweep(mr.ReducedDynamics(mr.build_vehicle("seed-motorcycle",
+                                                            rider="biomechanical")),
+                         np.linspace(1.0, 80.0, 5))
+    assert len(set(bio.labels)) > 30
+    fig = bio.plot()
+    names = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert len(names) <= 20 and "weave" in names
+    assert any(n.startswith("rider legs (") for n in names)
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+
+
+def test_run_plots_itself(tmp_path):
+    veh = mr.build_vehicle("seed-motorcycle", rider="rigid")
+    run = mr.simulate(mr.ReducedDynamics(veh), mr.MANEUVERS["passive"](), 20.0, 0.2, jit="off")
+    fig = run.plot(path=tmp_path / "run.png", title="passive")
+    assert (tmp_path / "run.png").stat().st_size > 10_000
+    roll = next(a for a in fig.axes if a.get_ylabel() == "roll angle [deg]")
+    np.testing.assert_allclose(roll.get_lines()[0].get_ydata(),
+                               np.degrees(run.q[:, list(run.q_names).index("roll")]))
+    import matplotlib.pyplot as plt
+
+    plt.close("all")

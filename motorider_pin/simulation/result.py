@@ -81,6 +81,18 @@ class SimulationResult:
         """Names of the recorded signals."""
         return tuple(self.signals)
 
+    def plot(self, ax=None, path: str | Path | None = None, title: str = ""):
+        """Time histories as the seed paper's Fig. 8-10 (steer torque [N m], steer and roll
+        [deg], rider motion, speed, contact forces [N]), one panel each.
+
+        Hands off to :func:`motorider_pin.viz.plots.plot_run` (Matplotlib is imported only
+        here). ``ax``: at least as many Axes as panels (a new figure by default); ``path``:
+        written atomically, format from the suffix. Returns the figure.
+        """
+        from motorider_pin.viz.plots import plot_run  # hand-off: see tests/test_layout.py
+
+        return plot_run(self, path=path, title=title, ax=ax)
+
     def save(self, path: str | Path) -> None:
         """Write the run as NPZ, atomically: ``t, q, v, q_names, v_names, tau, energy,
         constraint_residual, urdf, status, outcome, end_time, completed``, ``road`` (on a road)

@@ -94,6 +94,17 @@ class EigenSweep(ModalRates):
         """Eigenvalues of the mode named ``label``, shape (n_speeds,) (:meth:`column`)."""
         return self.eigenvalues[:, self.column(label)]
 
+    def plot(self, ax=None, path=None, title: str = ""):
+        """Real part [1/s], frequency [Hz] and root locus against speed [m/s], by mode name.
+
+        Hands off to :func:`motorider_pin.viz.plots.plot_eigen_sweep` (Matplotlib is imported
+        only here, when a plot is asked for). ``ax``: three Axes to draw in (a new figure by
+        default); ``path``: written atomically, format from the suffix. Returns the figure.
+        """
+        from motorider_pin.viz.plots import plot_eigen_sweep  # hand-off: see tests/test_layout.py
+
+        return plot_eigen_sweep(self, path=path, title=title, ax=ax)
+
     def mode_shares(self, k: int) -> list[dict[str, float]]:
         """Energy shares by group of each mode at the ``k``-th speed."""
         if self.shares is None:

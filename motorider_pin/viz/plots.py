@@ -28,6 +28,7 @@ __all__ = [
     "branch_styles",
     "comparison_labels",
     "lateral_labels",
+    "legend_groups",
     "mode_shapes",
     "plot_eigen_sweep",
     "plot_fidelity_comparison",
@@ -78,14 +79,20 @@ def plot_eigen_sweep(
     matplotlib.figure.Figure
     """
     fig, axes = _axes(ax, 3, figsize=(15, 4.5))
-    styles = branch_styles(sweep.labels)
+    group = legend_groups(sweep.labels)
+    styles = branch_styles([group[label] for label in sweep.labels])
+    size = {g: sum(1 for n in dict.fromkeys(sweep.labels) if group[n] == g) for g in styles}
     seen: set[str] = set()
     for j, label in enumerate(sweep.labels):
-        colour, ls = styles[label]
+        g = group[label]
+        colour, ls = styles[g]
         lam = sweep.eigenvalues[:, j]
-        name = None if label in seen else label
-        seen.add(label)
-        kw = {"color": colour, "ls": ls, "lw": 1.3, "marker": ".", "ms": 2}
+        many = f"{size[g]} branch" + ("es" if size[g] > 1 else "")
+        name = None if g in seen else (g if g == label else f"{g} ({many})")
+        seen.add(g)
+        thin = g != label  # a grouped family: drawn lighter, so the machine's modes stand out
+        kw = {"color": colour, "ls": ls, "lw": 0.8 if thin else 1.3, "marker": ".", "ms": 2,
+              "alpha": 0.6 if thin else 1.0}
         axes[0].plot(sweep.speeds, lam.real, label=name, **kw)
         axes[1].plot(sweep.speeds, np.abs(lam.imag) / (2 * np.pi), **kw)
         axes[2].plot(lam.real, lam.imag, **kw)
@@ -140,6 +147,22 @@ def plot_eigen_sweep(
 
 
 _LINE_CYCLE = ("-", "--", "-.", ":")
+#: More distinct branch names than this and the rider's branches share a legend entry per
+#: body part (a biomechanical rider has over 30 names).
+MAX_LEGEND_NAMES = 12
+
+
+def legend_groups(labels: Sequence[str]) -> dict[str, str]:
+    """The legend entry of each branch name: the name itself, or, when there are more than
+    :data:`MAX_LEGEND_NAMES` distinct names, the rider's branches grouped by body part
+    (``rider legs 7`` and ``rider legs`` under ``rider legs``, ``rider head/castor 2`` under
+    ``rider head``); the machine's modes keep their own entries."""
+    names = list(dict.fromkeys(labels))
+    if len(names) <= MAX_LEGEND_NAMES:
+        return {n: n for n in names}
+    return {n: re.sub(r" \d+$", "", n).split("/")[0] if n.startswith("rider") else n
+            for n in names}
+
 
 
 def branch_styles(labels: Sequence[str]) -> dict[str, tuple[str, object]]:
