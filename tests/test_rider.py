@@ -385,3 +385,33 @@ def test_rider_option_on_bicycle_without_rider(capsys):
     code, _, err = run(["eigen", "benchmark", "--rider", "upper_body"], capsys)
     assert code == 2
     assert "has no rider parameters" in err
+
+
+@pytest.mark.parametrize("scale", ["1e4", "1e6"])
+def test_stiff_rider_equilibrium_found_at_low_speed(scale, capsys):
+    """The equilibrium's tolerance follows the model's round-off floor (eps |J| |x|): a rider
+    10^4-10^6 times stiffer is solved at 3-8 m/s (it ended 'residual 1.4e-08' in December),
+    and its low modes are the rigid rider's to O(1/s)."""
+    args = ["eigen", "seed-motorcycle", "--speeds", "3:8:6", "--rider", "biomechanical",
+            "--set", f"rider.joint_stiffness_scale={scale}"]
+    assert main(args) == 0, capsys.readouterr().err
+    low = {}
+    for rider in ("rigid", "biomechanical"):
+        rd = ReducedDynamics(build_vehicle(
+            "seed-motorcycle", {"rider.joint_stiffness_scale": float(scale)}, rider=rider))
+        ev = np.linalg.eigvals(rd.linearise(10.0).A)
+        low[rider] = np.sort_complex(ev[np.abs(ev) < 40.0])
+    assert len(low["biomechanical"]) == len(low["rigid"]) == 6
+    # test_stiff_rider_converges_to_rigid_rider: the difference is ~3 / s (1e-4 m/s at 1e4).
+    assert np.abs(low["biomechanical"] - low["rigid"]).max() < 30.0 / float(scale)
+
+
+def test_unsolvable_equilibrium_is_one_line_exit_1(capsys):
+    """A rider too soft to sit up (joint stiffness x 1e-6) has no static equilibrium with the
+    wheels on the ground: one line naming the model, exit 1 (was 'internal error')."""
+    args = ["eigen", "seed-motorcycle", "--speeds", "3:8:2", "--rider", "biomechanical",
+            "--set", "rider.joint_stiffness_scale=1e-6"]
+    assert main(args) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("error: seed-motorcycle: static equilibrium")
+    assert "internal error" not in err

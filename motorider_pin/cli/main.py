@@ -41,7 +41,7 @@ from motorider_pin.cli.args import (
 )
 from motorider_pin.control.gains import default_gains_path
 from motorider_pin.dynamics.reduced import ReducedDynamics
-from motorider_pin.errors import UsageError
+from motorider_pin.errors import ModelError, UsageError
 from motorider_pin.formats import MAX_SPEEDS, parse_sets, parse_speeds, plain
 from motorider_pin.io import atomic_write, write_json
 from motorider_pin.params.sets import ParameterError, available_sets
@@ -714,6 +714,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, ParameterError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except ModelError as exc:  # valid input, no solution (an equilibrium): one line, exit 1
+        print(f"error: {exc}".splitlines()[0], file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("error: interrupted", file=sys.stderr)
         return 130

@@ -19,13 +19,16 @@ speed decouples at linear order by mirror symmetry.
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import io
 from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import casadi as ca
 import numpy as np
 
+from motorider_pin.errors import EquilibriumError
 from motorider_pin.model.contact import (
     contact_height,
     contact_offset,
@@ -1184,28 +1187,40 @@ class ReducedDynamics:
                 cache[key] = x
             return x
         x = self._equilibrium_start(key) if cache else start.copy()
-        res, best, prev = np.inf, x.copy(), np.inf
+        res, best, prev, floor = np.inf, x.copy(), np.inf, 0.0
         newton = self._graph("linear_newton")
-        for _ in range(30):
-            acc, jac, _ = newton(x, speed, f0, fq, loads, *self._p_arg())
-            acc = np.asarray(acc).ravel()
+        for k in range(30):
+            try:  # CasADi prints a failed rootfinder's inputs: kept out of the one-line error
+                with contextlib.redirect_stderr(io.StringIO()):
+                    acc, jac, _ = newton(x, speed, f0, fq, loads, *self._p_arg())
+            except RuntimeError:  # the rootfinder of the dependent coordinates failed
+                raise EquilibriumError(
+                    f"{self.vehicle.name}: static equilibrium not found at {speed:g} m/s:"
+                    f" Newton step {k} left the configurations where the wheels can touch"
+                    f" the ground (best residual {res:.3g} m/s^2 or rad/s^2)"
+                ) from None
+            acc, jac = np.asarray(acc).ravel(), np.asarray(jac)
             r = float(np.abs(acc).max())
             if r < res:
                 res, best = r, x.copy()
-            # Stiff models: near the rounding floor a step that does not reduce the residual
-            # ends the iteration (the best point is kept).
-            if r < 1e-11 or (r < 1e-9 and r >= prev):
+            # The accelerations' round-off floor: eps times the largest stiffness term
+            # (|J| |x|), which a stiff rider (joint stiffness x 1e4) raises to ~1e-8.
+            floor = 8.0 * np.finfo(float).eps * np.abs(jac).max() * max(np.abs(x).max(), 1e-3)
+            # Near the floor a step that does not reduce the residual ends the iteration
+            # (the best point is kept).
+            if r < max(1e-11, floor) or (r < max(1e-9, floor) and r >= prev):
                 break
             prev = r
-            step = np.linalg.lstsq(np.asarray(jac), acc, rcond=None)[0]
+            step = np.linalg.lstsq(jac, acc, rcond=None)[0]
             x[:nl] -= step
             if np.abs(step).max() < 1e-15 * (1.0 + np.abs(x[:nl]).max()):
                 break
         x = best
-        if res > 1e-8:
-            raise RuntimeError(
-                f"static equilibrium not found: residual {res:.3g} (accelerations,"
-                " SI) after 30 Newton steps"
+        if res > max(1e-8, 16.0 * floor):
+            raise EquilibriumError(
+                f"{self.vehicle.name}: static equilibrium not found at {speed:g} m/s: residual"
+                f" {res:.3g} m/s^2 or rad/s^2 after 30 Newton steps (round-off floor"
+                f" {floor:.2g})"
             )
         cache[key] = x
         return x
