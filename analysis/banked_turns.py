@@ -33,7 +33,7 @@ from motorider_pin.formats import parse_speeds
 from motorider_pin.io import atomic_write, check_writable, write_json
 from motorider_pin.model.road import Road
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import ParameterError
+from motorider_pin.params import ParameterError
 from motorider_pin.stability.turning import steady_turn
 
 

@@ -83,7 +83,7 @@ def seed_per_point(
     deviation from the exact path."""
     from threadpoolctl import threadpool_limits
 
-    from motorider_pin.params.sets import load_parameter_set
+    from motorider_pin.params import load_parameter_set
     from motorider_pin.stability.eigen_sweep import _EigenSource, eigen_sweep
     from motorider_pin.sweep import compute_points
     from motorider_pin.sweep.points import _parametric_for

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from motorider_pin.description.urdf import render_urdf, urdf_differences
 from motorider_pin.io import atomic_write
-from motorider_pin.params.sets import available_sets, load_parameter_set, vehicle_parameters
+from motorider_pin.params import available_sets, load_parameter_set, vehicle_parameters
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -28,7 +28,7 @@ from sport_modes import wobble_and_weave
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write, check_writable, write_json
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import load_parameter_set
+from motorider_pin.params import load_parameter_set
 from motorider_pin.stability.turning import steady_turn
 
 

@@ -31,7 +31,7 @@ import numpy as np
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write, check_writable
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import ParameterError
+from motorider_pin.params import ParameterError
 from motorider_pin.stability.modes import mode_column
 from motorider_pin.stability.turning import TurnSweep, turn_eigenvalues
 

@@ -15,12 +15,9 @@ __version__ = "0.1.0"
 
 from motorider_pin.dynamics.reduced import CanonicalMatrices, LinearModel, ReducedDynamics
 from motorider_pin.model.vehicle import Vehicle, build_vehicle
-from motorider_pin.params.sets import (
-    ParameterError,
-    ParameterSet,
-    available_sets,
-    load_parameter_set,
-)
+from motorider_pin.params.parse import available_sets, load_parameter_set
+from motorider_pin.params.schema import ParameterError
+from motorider_pin.params.sets import ParameterSet
 from motorider_pin.simulation.reference import MANEUVERS, ControlGains, SimulationResult, simulate
 from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
 from motorider_pin.stability.turning import steady_turn, turn_eigenvalues

@@ -12,7 +12,7 @@ import pytest
 from motorider_pin.dynamics.reduced import IndexSets, PointCache, ReducedDynamics
 from motorider_pin.model.parametric import ParametricModel
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import load_parameter_set
+from motorider_pin.params import load_parameter_set
 
 
 def test_index_sets_are_frozen_and_named(benchmark_reduced):

@@ -98,7 +98,7 @@ def test_modes_tracked_not_sorted(benchmark_reduced):
 
 def _random_bicycle(rng):
     """A benchmark-like bicycle with every parameter perturbed, physically valid."""
-    from motorider_pin.params.sets import load_parameter_set
+    from motorider_pin.params import load_parameter_set
 
     base = dict(load_parameter_set("benchmark").values)
     for _ in range(100):

@@ -12,7 +12,7 @@ import yaml
 from conftest import DATA
 
 from motorider_pin.cli.main import main
-from motorider_pin.params.sets import load_parameter_set
+from motorider_pin.params import load_parameter_set
 
 
 def run(args, capsys):

@@ -16,7 +16,7 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.contact import contact_offset
 from motorider_pin.model.parametric import ParametricModel
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import load_parameter_set
+from motorider_pin.params import load_parameter_set
 
 NAME = "sharp-limebeer2001"
 NEW = ("compliance.", "tyre_radial.", "aero.")

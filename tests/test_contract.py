@@ -23,12 +23,8 @@ from motorider_pin import sweep
 from motorider_pin.cli.args import JSON, Output, check_output_folder, check_outputs
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, did_you_mean, parse_speeds, plain
-from motorider_pin.params.sets import (
-    ParameterError,
-    available_sets,
-    load_parameter_set,
-    parse_parameter_text,
-)
+from motorider_pin.params import ParameterError, available_sets, load_parameter_set
+from motorider_pin.params.parse import parse_parameter_text
 from motorider_pin.simulation.reference import ControlGains
 from motorider_pin.studies.tune import TuneResult
 from motorider_pin.sweep import store as sweep_store

@@ -16,7 +16,7 @@ sys.path.insert(0, str(REPO / "analysis"))
 from render_urdfs import default_descriptions
 
 from motorider_pin.description.urdf import render_urdf, urdf_differences
-from motorider_pin.params.sets import vehicle_parameters
+from motorider_pin.params import vehicle_parameters
 
 POSE_CHAIN = ("x", "y", "z", "yaw", "roll", "pitch")
 

@@ -7,6 +7,7 @@ import pytest
 from conftest import FD_ATOL, FD_RTOL, central_difference
 from pinocchio_reference import holonomic_residual
 
+from motorider_pin.description.urdf import description_mapping
 from motorider_pin.dynamics.kkt import (
     constrained_forward_dynamics,
     constraint_rows,
@@ -14,16 +15,17 @@ from motorider_pin.dynamics.kkt import (
 )
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import load_parameter_set
+from motorider_pin.params import load_parameter_set
 
 
 def torus_vehicle(crown: float):
     """The benchmark bicycle with toroidal tyres of crown radius ``crown`` [m]."""
     import yaml
 
-    from motorider_pin.params.sets import parse_parameter_text, vehicle_parameters
+    from motorider_pin.params import vehicle_parameters
+    from motorider_pin.params.parse import parse_parameter_text
 
-    tree = vehicle_parameters(load_parameter_set("benchmark")).description_mapping()
+    tree = description_mapping(vehicle_parameters(load_parameter_set("benchmark")))
     tree.pop("name")
     tree["rear_wheel"]["crown_radius"] = crown
     tree["front_wheel"]["crown_radius"] = crown

@@ -21,17 +21,14 @@ import pytest
 import yaml
 
 import motorider_pin
-import motorider_pin.params.sets as params
+import motorider_pin.params.validate as params
 import motorider_pin.rider.posture as posture
 from motorider_pin.cli.main import main
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import (
-    OPTIONAL_GROUPS,
-    ParameterError,
-    load_parameter_set,
-    parse_parameter_text,
-)
+from motorider_pin.params import ParameterError, load_parameter_set
+from motorider_pin.params.parse import parse_parameter_text
+from motorider_pin.params.schema import OPTIONAL_GROUPS
 from motorider_pin.rider.anthropometry import DE_LEVA_MALE
 
 NAME = "moore2012-browser-jason"
@@ -370,8 +367,8 @@ def test_rider_package_is_a_leaf():
                 module = node.module or ""
                 inside = module.startswith("motorider_pin.rider")
                 assert inside or not module.startswith("motorider_pin"), (path.name, module)
-    tree = ast.parse((pkg / "params" / "sets.py").read_text())
-    for fn in (n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)):
+    trees = [ast.parse(path.read_text()) for path in (pkg / "params").glob("*.py")]
+    for fn in (n for tree in trees for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)):
         for node in ast.walk(fn):
             own = isinstance(node, ast.ImportFrom) and (
                 node.level >= 1 or (node.module or "").startswith("motorider_pin")

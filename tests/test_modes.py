@@ -212,7 +212,7 @@ def test_names_survive_rounding_of_a_parameter():
     """The biomechanical rider on linear tyres (48 states, many real rider roots meeting and
     parting): a relative change of 1e-12 or 1e-13 in one parameter changes no name, and every
     name stays on the same eigenvalues."""
-    from motorider_pin.params.sets import load_parameter_set
+    from motorider_pin.params import load_parameter_set
 
     base = load_parameter_set("seed-motorcycle").with_options(
         rider="biomechanical", tyre="linear", hand_closure="spherical"

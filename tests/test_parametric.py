@@ -21,7 +21,7 @@ from motorider_pin.description.geometry import derived_geometry
 from motorider_pin.description.urdf import urdf_fields, xacro_mapping
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.parametric import ParametricModel
-from motorider_pin.params.sets import ParameterError, load_parameter_set
+from motorider_pin.params import ParameterError, load_parameter_set
 
 SEED = [
     (rider, tyre)

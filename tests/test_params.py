@@ -9,14 +9,15 @@ import numpy as np
 import pytest
 import yaml
 
-from motorider_pin.params.sets import (
-    SCHEMAS,
+from motorider_pin.description.urdf import description_mapping
+from motorider_pin.params import (
     ParameterError,
     available_sets,
     load_parameter_set,
-    parse_parameter_text,
     vehicle_parameters,
 )
+from motorider_pin.params.parse import parse_parameter_text
+from motorider_pin.params.schema import SCHEMAS
 
 BENCH = dict(load_parameter_set("benchmark").values)
 DATA = Path(__file__).resolve().parents[1] / "motorider_pin" / "data"
@@ -68,12 +69,12 @@ def test_bare_mapping_is_read_as_meijaard(tmp_path):
 def test_vehicle_convention_round_trip(tmp_path):
     """A nested vehicle-convention file equals the converted benchmark."""
     vp = vehicle_parameters(load_parameter_set("benchmark"))
-    tree = vp.description_mapping()
+    tree = description_mapping(vp)
     tree.pop("name")
     path = tmp_path / "veh.yaml"
     path.write_text(yaml.safe_dump({"name": "veh", "convention": "vehicle", "parameters": tree}))
     vp2 = vehicle_parameters(load_parameter_set(path))
-    assert vp2.description_mapping() == {**vp.description_mapping(), "name": "veh"}
+    assert description_mapping(vp2) == {**description_mapping(vp), "name": "veh"}
 
 
 def _write(tmp_path, values, suffix=".yaml"):
@@ -177,7 +178,7 @@ def test_document_format_errors():
 
 def test_vehicle_convention_crown_radius_rule():
     vp = vehicle_parameters(load_parameter_set("benchmark"))
-    tree = vp.description_mapping()
+    tree = description_mapping(vp)
     tree.pop("name")
     tree["front_wheel"]["crown_radius"] = 0.4
     text = yaml.safe_dump({"convention": "vehicle", "parameters": tree})

@@ -12,6 +12,7 @@ from conftest import DATA, FD_ATOL, FD_RTOL, central_difference
 from pinocchio_reference import holonomic_residual
 
 from motorider_pin.cli.main import main
+from motorider_pin.description.urdf import description_mapping
 from motorider_pin.dynamics.kkt import (
     constrained_forward_dynamics,
     constraint_rows,
@@ -19,12 +20,8 @@ from motorider_pin.dynamics.kkt import (
 )
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import _closures, build_vehicle
-from motorider_pin.params.sets import (
-    ParameterError,
-    load_parameter_set,
-    parse_parameter_text,
-    vehicle_parameters,
-)
+from motorider_pin.params import ParameterError, load_parameter_set, vehicle_parameters
+from motorider_pin.params.parse import parse_parameter_text
 from motorider_pin.rider.posture import build_rider
 from motorider_pin.stability.eigen_sweep import eigen_sweep
 
@@ -178,7 +175,7 @@ def _rider_on_benchmark(mass: float = 10.0) -> str:
     cc = (B.mass * B.com - r.mass * r.com) / mc
     d = cc - B.com
     Ic = B.inertia - r.shifted_inertia(B.com) - mc * (d @ d * np.eye(3) - np.outer(d, d))
-    tree = bench.description_mapping()
+    tree = description_mapping(bench)
     tree.pop("name")
     tree["rear_frame"] = {
         k: float(x)

@@ -17,7 +17,7 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.contact import surface_contact
 from motorider_pin.model.road import ISO8608_CLASSES, Road, load_road, parse_road_text
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import ParameterError
+from motorider_pin.params import ParameterError
 from motorider_pin.simulation.reference import MANEUVERS, simulate
 from motorider_pin.simulation.result import SimulationResult
 from motorider_pin.stability.turning import steady_turn

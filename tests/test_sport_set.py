@@ -14,7 +14,7 @@ from conftest import DATA, REPO
 
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import load_parameter_set, vehicle_parameters
+from motorider_pin.params import load_parameter_set, vehicle_parameters
 from motorider_pin.rider.anthropometry import DE_LEVA_MALE, RigidBody, compose
 from motorider_pin.rider.posture import build_rider
 
@@ -269,7 +269,7 @@ def test_not_modelled_block_keeps_the_source_values():
     the source, heights -z); the rest stays recorded for the elements still to come."""
     import yaml
 
-    from motorider_pin.params.sets import _data_dir
+    from motorider_pin.params.parse import _data_dir
 
     doc = yaml.safe_load((_data_dir() / f"{NAME}.yaml").read_text())
     nm, P, par = doc["notes"]["not_modelled"], SRC, doc["parameters"]

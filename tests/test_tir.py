@@ -17,7 +17,7 @@ from motorider_pin.cli.main import main
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import ParameterError, load_parameter_set, vehicle_parameters
+from motorider_pin.params import ParameterError, load_parameter_set, vehicle_parameters
 from motorider_pin.tyres.magic_formula import MagicFormula, load_magic_formula
 from motorider_pin.tyres.tir import TirError, read_tir
 

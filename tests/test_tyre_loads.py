@@ -496,7 +496,7 @@ def _seed_linear(path) -> ReducedDynamics:
 
 
 def test_slip_option_errors(tmp_path, capsys):
-    from motorider_pin.params.sets import ParameterError
+    from motorider_pin.params import ParameterError
 
     with pytest.raises(ParameterError, match="tyre_slip: combined needs the longitudinal"):
         build_vehicle("seed-motorcycle", tyre="magic_formula", tyre_slip="combined")

@@ -12,9 +12,11 @@ import yaml
 from conftest import DATA, FD_ATOL, FD_RTOL, central_difference
 
 from motorider_pin.cli.main import main
+from motorider_pin.description.urdf import description_mapping
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import load_parameter_set, parse_parameter_text, vehicle_parameters
+from motorider_pin.params import load_parameter_set, vehicle_parameters
+from motorider_pin.params.parse import parse_parameter_text
 from motorider_pin.stability.eigen_sweep import eigen_sweep
 from motorider_pin.tyres.laws import TyreModel
 
@@ -40,7 +42,7 @@ TYRES = {
 def benchmark_with_tyres(scale: float, kind: str = "linear"):
     """The benchmark bicycle on tyres whose cornering stiffness is scaled by ``scale`` and
     relaxation length divided by it (camber stiffness kept)."""
-    tree = vehicle_parameters(load_parameter_set("benchmark")).description_mapping()
+    tree = description_mapping(vehicle_parameters(load_parameter_set("benchmark")))
     tree.pop("name")
     tyres = dict(TYRES)
     for end in ("rear", "front"):

@@ -25,7 +25,8 @@ from motorider_pin.formats import parse_sets
 from motorider_pin.io import check_folder_writable, check_writable
 from motorider_pin.model.road import Road, load_road
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import OPTIONS, available_sets
+from motorider_pin.params.parse import available_sets
+from motorider_pin.params.schema import OPTIONS
 
 __all__ = [
     "HTML",
@@ -196,7 +197,7 @@ def road_argument(parser: argparse.ArgumentParser) -> None:
 
 def road_from_args(args: argparse.Namespace) -> Road | None:
     """The road of ``--road`` (None without it), checked: a bad file is a one-line
-    :class:`~motorider_pin.params.sets.ParameterError` naming the file and line."""
+    :class:`~motorider_pin.params.schema.ParameterError` naming the file and line."""
     path = getattr(args, "road", None)
     return None if not path else load_road(path)
 

@@ -44,7 +44,8 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, parse_sets, parse_speeds, plain
 from motorider_pin.io import atomic_write, write_json
-from motorider_pin.params.sets import ParameterError, available_sets
+from motorider_pin.params.parse import available_sets
+from motorider_pin.params.schema import ParameterError
 from motorider_pin.rider.emg import read_emg_csv
 from motorider_pin.simulation.closed_loop import compiler_available
 from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate

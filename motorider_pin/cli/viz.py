@@ -24,7 +24,7 @@ from motorider_pin.cli.args import (
 )
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import number, parse_sets
-from motorider_pin.params.sets import available_sets
+from motorider_pin.params.parse import available_sets
 
 __all__ = ["register_cli"]
 

@@ -63,7 +63,7 @@ def derived_geometry(tree: Mapping[str, Any]) -> dict[str, Any]:
     Parameters
     ----------
     tree : mapping
-        The core mapping (:meth:`~motorider_pin.params.sets.VehicleParameters.description_mapping`
+        The core mapping (:func:`~motorider_pin.description.urdf.description_mapping`
         keys ``wheelbase``, ``trail``, ``steer_axis_tilt``, ``front_wheel``, ``front_frame``),
         plus ``suspension`` and ``handlebar`` (mappings or None); values floats or CasADi.
 

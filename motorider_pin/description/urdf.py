@@ -23,10 +23,17 @@ import xacro
 import yaml
 
 from motorider_pin.description.geometry import derived_geometry
-from motorider_pin.params.sets import VehicleParameters
+from motorider_pin.params.convert import Body, VehicleParameters, Wheel
 from motorider_pin.rider.anthropometry import RigidBody, compose
 
-__all__ = ["XACRO_DIR", "render_urdf", "urdf_differences", "urdf_fields", "xacro_mapping"]
+__all__ = [
+    "XACRO_DIR",
+    "description_mapping",
+    "render_urdf",
+    "urdf_differences",
+    "urdf_fields",
+    "xacro_mapping",
+]
 
 
 def _xacro_dir() -> Path:
@@ -85,6 +92,44 @@ def _visual(v: Any, origin: np.ndarray) -> dict[str, Any]:
     }
 
 
+def description_mapping(vp: VehicleParameters) -> dict[str, Any]:
+    """The core (two-wheeler) parameters of ``vp`` as a nested plain-float mapping, vehicle
+    names: SI units (m, kg, kg m^2, rad, m/s^2), inertias about each mass centre (REP-103)."""
+
+    def body(b: Body) -> dict[str, float]:
+        I = b.inertia
+        return {
+            "mass": b.mass,
+            "com_x": float(b.com[0]),
+            "com_z": float(b.com[2]),
+            "ixx": float(I[0, 0]),
+            "iyy": float(I[1, 1]),
+            "izz": float(I[2, 2]),
+            "ixz": float(I[0, 2]),
+        }
+
+    def wheel(w: Wheel) -> dict[str, float]:
+        return {
+            "radius": w.radius,
+            "crown_radius": w.crown_radius,
+            "mass": w.mass,
+            "i_diametral": w.i_diametral,
+            "i_spin": w.i_spin,
+        }
+
+    return {
+        "name": vp.name,
+        "gravity": vp.gravity,
+        "wheelbase": vp.wheelbase,
+        "trail": vp.trail,
+        "steer_axis_tilt": vp.steer_axis_tilt,
+        "rear_wheel": wheel(vp.rear_wheel),
+        "front_wheel": wheel(vp.front_wheel),
+        "rear_frame": body(vp.rear_frame),
+        "front_frame": body(vp.front_frame),
+    }
+
+
 def xacro_mapping(vp: VehicleParameters, visuals: bool = True) -> dict[str, Any]:
     """The mapping the xacro macros read: core parameters, lumped rear frame, rider, suspension.
 
@@ -94,7 +139,7 @@ def xacro_mapping(vp: VehicleParameters, visuals: bool = True) -> dict[str, Any]
     joint; positions are given relative to the parent link's frame (all parents of rider
     links are world-aligned: the rear frame or another rider link).
     """
-    tree = vp.description_mapping()
+    tree = description_mapping(vp)
     rider = vp.rider
     lumped = compose([vp.rear_frame, *(rider.lumped_into_rear_frame if rider else ())])
     tree["rear_frame"] = _inertial(lumped, np.zeros(3))

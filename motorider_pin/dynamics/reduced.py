@@ -36,7 +36,9 @@ from motorider_pin.model.contact import (
 from motorider_pin.model.parametric import ParametricModel
 from motorider_pin.model.twin import CasadiTwin
 from motorider_pin.model.vehicle import Vehicle, passive_forces
-from motorider_pin.params.sets import AERO_KEYS, ParameterSet, vehicle_parameters
+from motorider_pin.params.schema import AERO_KEYS
+from motorider_pin.params.sets import ParameterSet
+from motorider_pin.params.validate import vehicle_parameters
 from motorider_pin.tyres.laws import law_load, solve_dynamic_loads, tyre_models
 
 __all__ = [

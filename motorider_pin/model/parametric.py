@@ -30,7 +30,10 @@ from motorider_pin.description.urdf import urdf_fields, xacro_mapping
 from motorider_pin.model.contact import WheelContact
 from motorider_pin.model.twin import TwinParameters
 from motorider_pin.model.vehicle import Vehicle, passive_matrices
-from motorider_pin.params.sets import AERO_KEYS, ParameterSet, VehicleParameters, vehicle_parameters
+from motorider_pin.params.convert import VehicleParameters
+from motorider_pin.params.schema import AERO_KEYS
+from motorider_pin.params.sets import ParameterSet
+from motorider_pin.params.validate import vehicle_parameters
 
 __all__ = ["ParametricModel"]
 

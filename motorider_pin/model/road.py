@@ -49,7 +49,8 @@ import yaml
 from scipy.interpolate import BPoly, PchipInterpolator, PPoly
 
 from motorider_pin.formats import did_you_mean, plain, yaml_syntax_error
-from motorider_pin.params.sets import ParameterError, _yaml_key_lines
+from motorider_pin.params.parse import _yaml_key_lines
+from motorider_pin.params.schema import ParameterError
 
 __all__ = ["ISO8608_CLASSES", "Road", "load_road", "parse_road_text"]
 

@@ -24,13 +24,11 @@ import pinocchio as pin
 from motorider_pin.description.urdf import render_urdf
 from motorider_pin.model.contact import WheelContact
 from motorider_pin.model.road import Road
-from motorider_pin.params.sets import (
-    ParameterError,
-    ParameterSet,
-    VehicleParameters,
-    load_parameter_set,
-    vehicle_parameters,
-)
+from motorider_pin.params.convert import VehicleParameters
+from motorider_pin.params.parse import load_parameter_set
+from motorider_pin.params.schema import ParameterError
+from motorider_pin.params.sets import ParameterSet
+from motorider_pin.params.validate import vehicle_parameters
 
 __all__ = ["Closure", "Vehicle", "build_vehicle", "passive_forces", "passive_matrices"]
 
@@ -222,7 +220,7 @@ def build_vehicle(
     Parameters
     ----------
     model : str, pathlib.Path or ParameterSet
-        Shipped name (see :func:`motorider_pin.params.sets.available_sets`), file path, or set.
+        Shipped name (see :func:`motorider_pin.params.parse.available_sets`), file path, or set.
     overrides : mapping of str to float, optional
         Parameter values replacing those of the set (names in the set's own convention).
     rider : str, optional
@@ -244,7 +242,7 @@ def build_vehicle(
 
     Raises
     ------
-    motorider_pin.params.sets.ParameterError
+    motorider_pin.params.schema.ParameterError
         On an unknown name or file, a parameter breaking a rule, an unknown rider fidelity,
         or a loop closure that is over-constrained or cannot be closed.
     """

@@ -4,7 +4,7 @@ Some data sets measure the rider's bodies directly instead of building them from
 anthropometric tables: Moore (2012) measured (Yeadon model from body measurements) a rider
 whose legs are rigid with the bicycle's rear frame, and whose upper body (torso, arms,
 head) leans relative to it about a hinge. Such a rider is given by the ``rider.bodies``
-group of a parameter set (see :mod:`motorider_pin.params.sets`): the rear frame *as measured*
+group of a parameter set (see :mod:`motorider_pin.params.schema`): the rear frame *as measured*
 already holds the legs, and the upper body is one rigid body on a revolute hinge. No de
 Leva (1996) segment is added anywhere.
 

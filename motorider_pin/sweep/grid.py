@@ -18,13 +18,9 @@ import yaml
 
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import did_you_mean, finite_number, parse_speeds, yaml_syntax_error
-from motorider_pin.params.sets import (
-    OPTIONS,
-    ParameterError,
-    ParameterSet,
-    available_sets,
-    load_parameter_set,
-)
+from motorider_pin.params.parse import available_sets, load_parameter_set
+from motorider_pin.params.schema import OPTIONS, ParameterError
+from motorider_pin.params.sets import ParameterSet
 
 #: Critical speeds stored per point (dimension ``critical``), as eigen_sweep reports them.
 CRITICAL: tuple[str, ...] = ("weave", "capsize", "wobble")
@@ -292,7 +288,7 @@ def load_grid(path: str | Path) -> SweepGrid:
     ------
     GridError
         If the file cannot be read or breaks a rule (message: one line with file and line).
-    motorider_pin.params.sets.ParameterError
+    motorider_pin.params.schema.ParameterError
         If the model cannot be loaded.
     """
     path = Path(path)
@@ -325,7 +321,7 @@ def parse_grid(text: str, origin: str = "<grid>", base_dir: Path | None = None) 
 
     Raises
     ------
-    GridError, motorider_pin.params.sets.ParameterError
+    GridError, motorider_pin.params.schema.ParameterError
         One line naming the file, line and problem.
     """
     root = _read_nodes(text, origin)

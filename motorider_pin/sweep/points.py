@@ -15,7 +15,9 @@ import numpy as np
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.parametric import ParametricModel
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import ParameterError, ParameterSet, load_parameter_set
+from motorider_pin.params.parse import load_parameter_set
+from motorider_pin.params.schema import ParameterError
+from motorider_pin.params.sets import ParameterSet
 from motorider_pin.stability.eigen_sweep import eigen_sweep
 from motorider_pin.stability.modes import ModalRates
 from motorider_pin.sweep.grid import CRITICAL, MAX_STABLE_RANGES, METHODS, _strip_set

@@ -26,7 +26,8 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.io import check_folder_writable
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.sets import SCHEMAS, ParameterSet
+from motorider_pin.params.schema import schema_of
+from motorider_pin.params.sets import ParameterSet
 from motorider_pin.sweep.grid import (
     _FORMAT,
     CRITICAL,
@@ -122,12 +123,7 @@ _POINT_VARS: dict[str, tuple[tuple[str, ...], str, Any, str, str]] = {
 
 def _schema(pset: ParameterSet) -> Mapping[str, Any]:
     """Unit and description of each parameter of a set (its convention's schema)."""
-    import motorider_pin.params.sets as params
-
-    schema_of = getattr(params, "schema_of", None)
-    if schema_of is not None:
-        return schema_of(pset.convention, pset.values)
-    return SCHEMAS[pset.convention]
+    return schema_of(pset.convention, pset.values)
 
 
 def _string_dtype() -> Any:
@@ -818,7 +814,7 @@ def base_parameter_set(ds: Any) -> ParameterSet:
 
     Raises
     ------
-    motorider_pin.params.sets.ParameterError
+    motorider_pin.params.schema.ParameterError
         If the stored values break a rule of this version's parameter checks.
     """
     model = json.loads(ds.attrs["grid"])["model"]

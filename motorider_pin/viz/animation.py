@@ -17,7 +17,7 @@ import pinocchio as pin
 
 from motorider_pin.io import native_stderr_silenced
 from motorider_pin.model.road import Road, parse_road_text
-from motorider_pin.params.sets import ParameterError
+from motorider_pin.params.schema import ParameterError
 from motorider_pin.simulation.result import RUN_KEYS, RunFileError, SimulationResult
 from motorider_pin.viz.scene import FPS, SceneAnimation, scene_html, visual_model
 from motorider_pin.viz.snapshot import write_html
