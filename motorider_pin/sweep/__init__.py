@@ -170,18 +170,15 @@ from motorider_pin.sweep.grid import (
     parse_grid,
 )
 from motorider_pin.sweep.points import PointResults, compute_points
-from motorider_pin.sweep.store import (
+from motorider_pin.sweep.schema import StoreAccessError
+from motorider_pin.sweep.store import SweepFailedError, SweepReport, local_cluster, run_sweep
+from motorider_pin.sweep.verify import (
     ChunkDamage,
-    StoreAccessError,
     StoreCheck,
     StoreDamagedError,
-    SweepFailedError,
-    SweepReport,
     as_grid,
     base_parameter_set,
-    local_cluster,
     open_sweep,
-    run_sweep,
     verify_sweep,
 )
 

@@ -1,19 +1,18 @@
-"""The Zarr store and the Dask runner: chunks, resume, reports (see :mod:`motorider_pin.sweep`)."""
+"""Writing a sweep store and running the sweep: the Dask runner, chunks written with their
+completion records, resume and repair of damaged chunks, reports (see
+:mod:`motorider_pin.sweep`).
+"""
 
 from __future__ import annotations
 
 import contextlib
-import dataclasses
-import errno
 import functools
 import hashlib
 import json
 import logging
 import os
-import shutil
 import sys
 import time
-import uuid
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,18 +25,36 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.io import check_folder_writable
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.params.schema import schema_of
 from motorider_pin.params.sets import ParameterSet
-from motorider_pin.sweep.grid import (
-    _FORMAT,
-    CRITICAL,
-    DEFAULT_CHUNK_SIZE,
-    MAX_STABLE_RANGES,
-    GridError,
-    SweepGrid,
-    load_grid,
-)
+from motorider_pin.sweep.grid import DEFAULT_CHUNK_SIZE, GridError, SweepGrid, load_grid
 from motorider_pin.sweep.points import PointResults, _parametric_for, compute_points
+from motorider_pin.sweep.schema import (
+    _CHUNK_VARS,
+    _FLAG,
+    _POINT_VARS,
+    _RECORD,
+    StoreAccessError,
+    _create_store,
+    _digest,
+    _first_line,
+    _gather,
+    _import_stack,
+    _Layout,
+    _layout,
+    _os_problem,
+    _read,
+    _store_attrs,
+    _string_dtype,
+    _template,
+)
+from motorider_pin.sweep.verify import (
+    StoreDamagedError,
+    _check_coordinates,
+    _inspect,
+    _open_checked,
+)
+
+__all__ = ["SweepFailedError", "SweepReport", "local_cluster", "run_sweep"]
 
 
 @dataclass(frozen=True)
@@ -78,413 +95,8 @@ def _run_chunk(job: _Job, index: int, values: np.ndarray) -> tuple[int, PointRes
     return index, res
 
 
-# ================================================================================= store
-
-_STRING = "string"  # a variable-length UTF-8 string variable
-
-#: Variables along ``point``: dims after ``point``, dtype, fill, units, description.
-_POINT_VARS: dict[str, tuple[tuple[str, ...], str, Any, str, str]] = {
-    "eigenvalue_real": (("speed", "mode"), "f8", np.nan, "1/s", "real part of the eigenvalue"),
-    "eigenvalue_imag": (
-        ("speed", "mode"),
-        "f8",
-        np.nan,
-        "1/s",
-        "imaginary part of the eigenvalue",
-    ),
-    "frequency_hz": (("speed", "mode"), "f8", np.nan, "Hz", "damped natural frequency |Im|/2pi"),
-    "damping_ratio": (
-        ("speed", "mode"),
-        "f8",
-        np.nan,
-        "1",
-        "damping ratio -Re/|lambda| (NaN at 0)",
-    ),
-    "mode_label": (("mode",), _STRING, "", "", "label of the tracked mode"),
-    "critical_speed": (
-        ("critical",),
-        "f8",
-        np.nan,
-        "m/s",
-        "first speed where the labelled mode changes stability",
-    ),
-    "stable_speed_range": (
-        ("interval", "bound"),
-        "f8",
-        np.nan,
-        "m/s",
-        "self-stable speed ranges (NaN-padded)",
-    ),
-    "n_stable_ranges": ((), "i4", -1, "1", "number of self-stable speed ranges (-1: none yet)"),
-    "status": ((), _STRING, "", "", "ok, invalid (a parameter rule is broken) or failed"),
-    "reason": ((), _STRING, "", "", "why the point is invalid or failed"),
-}
-
-
-def _schema(pset: ParameterSet) -> Mapping[str, Any]:
-    """Unit and description of each parameter of a set (its convention's schema)."""
-    return schema_of(pset.convention, pset.values)
-
-
-def _string_dtype() -> Any:
-    """numpy's variable-length string dtype (numpy >= 2), stored as Zarr ``string``."""
-    return np.dtypes.StringDType()
-
-
-def _import_stack() -> tuple[Any, Any, Any]:
-    try:
-        import dask.array as da
-        import xarray as xr
-        import zarr
-    except ImportError as exc:
-        raise UsageError(
-            f"motorider sweep needs dask[distributed], xarray and zarr ({exc.name} is missing): "
-            "pip install 'motorider_pin[sweep]'"
-        ) from None
-    return da, xr, zarr
-
-
-def _template(grid: SweepGrid, states: Sequence[str], n_modes: int, chunk_size: int) -> Any:
-    """The empty store as a lazy xarray Dataset (dask arrays, never computed)."""
-    da, xr, _ = _import_stack()
-    n, ns = grid.n_points, len(grid.speeds)
-    n_chunks = -(-n // chunk_size)
-    sizes = {
-        "speed": ns,
-        "mode": n_modes,
-        "critical": len(CRITICAL),
-        "interval": MAX_STABLE_RANGES,
-        "bound": 2,
-    }
-    data_vars = {}
-    for name, (dims, dtype, fill, units, desc) in _POINT_VARS.items():
-        shape = (n, *(sizes[d] for d in dims))
-        dt = _string_dtype() if dtype == _STRING else np.dtype(dtype)
-        arr = da.full(shape, fill, dtype=dt, chunks=(chunk_size, *shape[1:]))
-        attrs = {"long_name": desc, **({"units": units} if units else {})}
-        data_vars[name] = (("point", *dims), arr, attrs)
-    data_vars[_RECORD] = (
-        ("chunk",),
-        da.full(n_chunks, "", dtype=_string_dtype(), chunks=1),
-        {
-            "long_name": "completion record of the chunk (JSON): path, size in bytes and "
-            "SHA-256 of the content of every array chunk it wrote"
-        },
-    )
-    data_vars[_FLAG] = (
-        ("chunk",),
-        da.zeros(n_chunks, dtype="i1", chunks=1),
-        {"long_name": "1 once every array of the chunk and its record are written (last)"},
-    )
-    data_vars["chunk_seconds"] = (
-        ("chunk",),
-        da.full(n_chunks, np.nan, chunks=1),
-        {"long_name": "compute (wall) time of the chunk on its worker", "units": "s"},
-    )
-    data_vars["chunk_cpu_seconds"] = (
-        ("chunk",),
-        da.full(n_chunks, np.nan, chunks=1),
-        {"long_name": "processor time of the chunk on its worker", "units": "s"},
-    )
-    schema = _schema(grid.parameters)
-    values = grid.values()
-    coords: dict[str, Any] = {
-        "point": ("point", np.arange(n), {"long_name": "grid point (C order for mode grid)"}),
-        "speed": ("speed", grid.speed_array, {"units": "m/s", "long_name": "forward speed"}),
-        "mode": ("mode", np.arange(n_modes), {"long_name": "tracked mode (eigen-sweep column)"}),
-        "critical": ("critical", np.array(CRITICAL, dtype=_string_dtype())),
-        "bound": ("bound", np.array(["start", "stop"], dtype=_string_dtype())),
-    }
-    for j, name in enumerate(grid.names):
-        spec = schema.get(name)
-        coords[name] = (
-            "point",
-            values[:, j],
-            {"units": spec.unit, "long_name": spec.description} if spec else {},
-        )
-    definition = grid.definition()
-    attrs = {
-        "title": f"motorider eigen-sweep of {grid.parameters.name} over {', '.join(grid.names)}",
-        "motorider_sweep_format": _FORMAT,
-        "integrity": _INTEGRITY,
-        "motorider_pin_version": __version__,
-        "fingerprint": grid.fingerprint,
-        "grid": json.dumps(definition, sort_keys=True),
-        "grid_text": grid.text,
-        "grid_origin": grid.origin,
-        "grid_mode": grid.mode,
-        "grid_shape": list(grid.shape),
-        "parameter_names": list(grid.names),
-        "method": grid.method,
-        "model": grid.parameters.name,
-        "model_source": grid.parameters.source,
-        "parameter_convention": grid.parameters.convention,
-        "states": list(states),
-        "chunk_size": chunk_size,
-        "n_points": n,
-        "n_chunks": n_chunks,
-        "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-        "layout": "points along 'point' (parameters are coordinates on it); chunk i holds "
-        "points [i*chunk_size, (i+1)*chunk_size) and is complete iff chunk_complete[i] == 1 "
-        "and every file named in chunk_record[i] has its recorded size and checksum; "
-        "see motorider_pin.sweep",
-    }
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
-
-
-def _create_store(path: Path, template: Any) -> None:
-    """Write the empty store into a temporary folder beside ``path``, then rename it."""
-    tmp = path.parent / f".{path.name}.creating-{uuid.uuid4().hex[:8]}"
-    encoding = {name: {"compressors": _compressors()} for name in template.variables}
-    try:
-        template.to_zarr(
-            str(tmp),
-            mode="w-",
-            compute=False,
-            zarr_format=3,
-            consolidated=False,
-            encoding=encoding,
-        )
-        _, _, zarr = _import_stack()
-        group = zarr.open_group(str(tmp), mode="r+")
-        group.attrs["coordinates"] = {name: _digest(group[name][...]) for name in template.coords}
-        os.rename(tmp, path)
-    except OSError as exc:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise StoreAccessError(_os_problem("cannot create the store", path, exc)) from None
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-
-
-def _store_attrs(path: Path, flag: str = "--out") -> dict[str, Any]:
-    _, _, zarr = _import_stack()
-    if not path.exists():
-        raise GridError(f"{flag} {path}: no such store")
-    try:
-        group = zarr.open_group(str(path), mode="r")
-    except Exception:
-        raise GridError(f"{flag} {path}: exists and is not a motorider sweep store") from None
-    attrs = dict(group.attrs)
-    if "motorider_sweep_format" not in attrs or "fingerprint" not in attrs:
-        raise GridError(f"{flag} {path}: exists and is not a motorider sweep store")
-    return attrs
-
-
-# ============================================================================= integrity
-
-_RECORD = "chunk_record"  # per chunk: JSON {chunk, points, files: {array: [key, bytes, sha256]}}
-_FLAG = "chunk_complete"  # per chunk: 1, written last
-#: Per-chunk arrays a chunk writes besides its record and flag (one element per chunk).
-_CHUNK_VARS = ("chunk_seconds", "chunk_cpu_seconds")
-#: ``integrity`` attribute of stores whose chunks carry completion records with checksums.
-_INTEGRITY = 1
-
-
-class StoreAccessError(Exception):
-    """The store cannot be read or written (full disk, read-only or missing permission).
-
-    An environment error, not bad input: the command reports it in one line naming the path
-    and exits with status 1; the chunks already complete stay in the store.
-    """
-
-
-class StoreDamagedError(Exception):
-    """Damage no resume can repair (an array's metadata): exit 1, one line naming the file."""
-
-
 class SweepFailedError(RuntimeError):
     """A chunk could not be computed (say, it killed its worker again and again): exit 1."""
-
-
-def _compressors() -> tuple[Any, ...]:
-    """Checksummed compression: zstd with its content checksum, then a CRC-32C of the bytes."""
-    from zarr.codecs import Crc32cCodec, ZstdCodec
-
-    return (ZstdCodec(level=3, checksum=True), Crc32cCodec())
-
-
-def _os_problem(what: str, path: Path | str, exc: OSError) -> str:
-    """One line for an operating-system error: what failed, on which file, and why."""
-    reason = exc.strerror or str(exc) or type(exc).__name__
-    code = f" [{errno.errorcode.get(exc.errno, exc.errno)}]" if exc.errno else ""
-    return f"{what} {exc.filename or path}: {reason}{code}"
-
-
-def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
-
-
-def _decode_problem(exc: BaseException) -> str:
-    """Why a chunk does not decode, in a few words."""
-    text = _first_line(exc)
-    if "checksum" in text.lower():
-        return "checksum mismatch"
-    return text if len(text) <= 100 else text[:97] + "..."
-
-
-def _digest(data: Any) -> str:
-    """SHA-256 of an array's content: shape, then the values (strings length-prefixed)."""
-    a = np.asarray(data)
-    h = hashlib.sha256(repr(a.shape).encode())
-    if a.dtype.kind in "TUSO":
-        for item in a.ravel().tolist():
-            b = str(item).encode("utf-8", "surrogatepass")
-            h.update(len(b).to_bytes(8, "little"))
-            h.update(b)
-    else:
-        h.update(a.dtype.str.encode())
-        h.update(np.ascontiguousarray(a).tobytes())
-    return h.hexdigest()
-
-
-@dataclass(frozen=True)
-class ChunkDamage:
-    """A completed chunk that does not hold what its completion record says.
-
-    Attributes
-    ----------
-    chunk : int or None
-        The chunk; None for a coordinate (parameter values, speeds, ...: not per chunk).
-    path : pathlib.Path
-        The first damaged file of the chunk (flag, record or array chunk), or the
-        coordinate's folder.
-    problem : str
-        What is wrong with it (missing, truncated, checksum, cannot be decoded).
-    others : int
-        Further damaged files of the same chunk.
-    """
-
-    chunk: int | None
-    path: Path
-    problem: str
-    others: int = 0
-
-    def __str__(self) -> str:
-        more = f" (and {self.others} more damaged file{'s' * (self.others > 1)})"
-        what = "coordinate" if self.chunk is None else f"chunk {self.chunk}"
-        return f"{what}: {self.path}: {self.problem}{more if self.others else ''}"
-
-
-@dataclass(frozen=True)
-class StoreCheck:
-    """What :func:`verify_sweep` found.
-
-    Attributes
-    ----------
-    store : pathlib.Path
-        The store.
-    n_chunks : int
-        Chunks of the sweep.
-    complete : tuple of int
-        Chunks whose flag, record and files agree (sizes, and checksums when ``checksums``).
-    pending : tuple of int
-        Chunks not yet computed (no completion flag): a resume computes them.
-    damaged : tuple of ChunkDamage
-        Completed chunks that fail the check: a resume recomputes them.
-    checksums : bool
-        Whether the content was read and compared with its checksums (else sizes only).
-    coordinates : tuple of ChunkDamage
-        Coordinates (parameter values, speeds, ...) that differ from their checksums
-        recorded at creation: a resume rewrites them from the grid.
-    """
-
-    store: Path
-    n_chunks: int
-    complete: tuple[int, ...]
-    pending: tuple[int, ...]
-    damaged: tuple[ChunkDamage, ...]
-    checksums: bool = True
-    coordinates: tuple[ChunkDamage, ...] = ()
-
-    @property
-    def sound(self) -> bool:
-        """No damaged chunk or coordinate (pending chunks are not damage)."""
-        return not (self.damaged or self.coordinates)
-
-    @property
-    def problems(self) -> tuple[ChunkDamage, ...]:
-        """Damaged coordinates, then damaged chunks: one line each."""
-        return (*self.coordinates, *self.damaged)
-
-    def summary(self) -> str:
-        """One line for the terminal."""
-        what = "sizes and checksums" if self.checksums else "sizes"
-        state = "sound" if self.sound else f"{len(self.problems)} damaged"
-        pending = f", {len(self.pending)} pending" if self.pending else ""
-        return (
-            f"verify: {self.store}: {state} ({len(self.complete)} of {self.n_chunks} chunks "
-            f"complete{pending}; {what} checked)"
-        )
-
-
-@dataclass
-class _Layout:
-    """The arrays of an open store and where each chunk's files are."""
-
-    path: Path
-    group: Any
-    n: int
-    size: int
-    arrays: dict[str, Any] = field(default_factory=dict)  # point and per-chunk arrays
-
-    @property
-    def n_chunks(self) -> int:
-        return -(-self.n // self.size)
-
-    def span(self, index: int) -> slice:
-        return slice(index * self.size, min(self.n, (index + 1) * self.size))
-
-    def where(self, name: str, index: int) -> slice:
-        """The selection of chunk ``index`` in array ``name`` (its first dimension)."""
-        return self.span(index) if name in _POINT_VARS else slice(index, index + 1)
-
-    def key(self, name: str, index: int) -> str:
-        """Store key of chunk ``index`` of array ``name``, e.g. ``critical_speed/c/3/0``."""
-        arr = self.arrays[name]
-        coords = (index, *(0,) * (len(arr.shape) - 1))
-        return f"{name}/{arr.metadata.encode_chunk_key(coords)}"
-
-    def file(self, name: str, index: int) -> Path:
-        return self.path / self.key(name, index)
-
-
-def _layout(path: Path, group: Any, attrs: Mapping[str, Any], *, write: bool) -> _Layout:
-    """The store's arrays; for writing, every chunk is written (even when all fill value)."""
-    lay = _Layout(path, group, int(attrs["n_points"]), int(attrs["chunk_size"]))
-    for name in (*_POINT_VARS, *_CHUNK_VARS, _RECORD, _FLAG):
-        arr = group[name]
-        if write:
-            arr = arr.with_config({"write_empty_chunks": True})
-        lay.arrays[name] = arr
-    return lay
-
-
-def _read(lay: _Layout, name: str, sel: slice) -> Any:
-    """Read a selection; an operating-system error is the environment's, not damage."""
-    try:
-        return lay.arrays[name][sel]
-    except OSError as exc:
-        raise StoreAccessError(_os_problem("cannot read the store", lay.path, exc)) from None
-
-
-def _read_each(lay: _Layout, name: str) -> list[Any]:
-    """One value (or the exception reading it) per chunk of a per-chunk array."""
-    try:
-        return list(_read(lay, name, slice(None)))
-    except StoreAccessError:
-        raise
-    except Exception:  # some chunk does not decode: find which, one by one
-        values: list[Any] = []
-        for i in range(lay.n_chunks):
-            try:
-                values.append(_read(lay, name, slice(i, i + 1))[0])
-            except StoreAccessError:
-                raise
-            except Exception as exc:
-                values.append(exc)
-        return values
 
 
 def _record_of(lay: _Layout, index: int, digests: Mapping[str, str]) -> str:
@@ -497,194 +109,6 @@ def _record_of(lay: _Layout, index: int, digests: Mapping[str, str]) -> str:
     return json.dumps(
         {"chunk": index, "points": [span.start, span.stop], "files": files}, sort_keys=True
     )
-
-
-def _check_record(lay: _Layout, index: int, text: Any) -> tuple[dict[str, Any], str]:
-    """The parsed record, or ({}, the problem)."""
-    if isinstance(text, Exception):
-        return {}, f"completion record cannot be decoded ({_decode_problem(text)})"
-    if not str(text):
-        return {}, "completion record missing (the flag says complete)"
-    try:
-        rec = json.loads(str(text))
-        files = rec["files"]
-        ok = rec["chunk"] == index and isinstance(files, dict)
-    except (ValueError, KeyError, TypeError):
-        ok = False
-    if not ok:
-        return {}, "completion record is not valid"
-    return rec, ""
-
-
-def _gather(calls: Sequence[tuple[Any, str, Any, Any]]) -> list[Any]:
-    """Run Zarr reads ``(array, "get", selection, None)`` and writes ``(array, "set",
-    selection, value)`` concurrently in Zarr's event loop: each result, or its exception."""
-    import asyncio
-
-    from zarr.core.sync import sync
-
-    async def run() -> list[Any]:
-        coros = [
-            arr.async_array.getitem(sel) if op == "get" else arr.async_array.setitem(sel, value)
-            for arr, op, sel, value in calls
-        ]
-        return await asyncio.gather(*coros, return_exceptions=True)
-
-    return sync(run())
-
-
-#: Chunks whose content is read at once by a check (bounded memory, concurrent reads).
-_CHECK_BATCH = 32
-
-
-def _inspect(lay: _Layout, *, checksums: bool) -> StoreCheck:
-    """Check every completed chunk against its completion record (no computation)."""
-    flags = _read_each(lay, _FLAG)
-    records: list[Any] | None = None
-    pending: list[int] = []
-    problems: dict[int, dict[str, tuple[Path, str]]] = {}  # chunk -> array -> problem
-    to_read: list[tuple[int, str, str]] = []  # (chunk, array, recorded digest)
-    expected = (*_POINT_VARS, *_CHUNK_VARS)
-    for i, flag in enumerate(flags):
-        if isinstance(flag, Exception):
-            problem = f"completion flag cannot be decoded ({_decode_problem(flag)})"
-            problems[i] = {_FLAG: (lay.file(_FLAG, i), problem)}
-            continue
-        if int(flag) == 0:
-            pending.append(i)
-            continue
-        if int(flag) != 1:
-            problems[i] = {_FLAG: (lay.file(_FLAG, i), f"completion flag holds {flag}")}
-            continue
-        if records is None:
-            records = _read_each(lay, _RECORD)
-        rec, problem = _check_record(lay, i, records[i])
-        if problem:
-            problems[i] = {_RECORD: (lay.file(_RECORD, i), problem)}
-            continue
-        found = problems.setdefault(i, {})
-        for name in expected:
-            entry = rec["files"].get(name)
-            file = lay.file(name, i)
-            if not (isinstance(entry, list) and len(entry) == 3 and entry[0] == lay.key(name, i)):
-                found[name] = (file, "not in the completion record")
-                continue
-            try:
-                size = file.stat().st_size
-            except FileNotFoundError:
-                found[name] = (file, "missing")
-                continue
-            except OSError as exc:
-                raise StoreAccessError(_os_problem("cannot read", file, exc)) from None
-            if size != entry[1]:
-                kind = "truncated" if size < entry[1] else "longer than written"
-                found[name] = (file, f"{size} bytes, {entry[1]} recorded ({kind})")
-            elif checksums:
-                to_read.append((i, name, entry[2]))
-    per_batch = _CHECK_BATCH * len(expected)
-    for start in range(0, len(to_read), per_batch):
-        batch = to_read[start : start + per_batch]
-        calls = [(lay.arrays[name], "get", lay.where(name, i), None) for i, name, _ in batch]
-        for (i, name, digest), data in zip(batch, _gather(calls), strict=True):
-            file = lay.file(name, i)
-            if isinstance(data, OSError):
-                raise StoreAccessError(_os_problem("cannot read", file, data))
-            if isinstance(data, Exception):  # the codecs' own checksums (CRC-32C, zstd)
-                problems[i][name] = (file, f"cannot be decoded ({_decode_problem(data)})")
-            elif _digest(data) != digest:
-                problems[i][name] = (file, "content differs from its checksum in the record")
-    order = (_FLAG, _RECORD, *expected)
-    complete: list[int] = []
-    damaged: list[ChunkDamage] = []
-    for i in range(lay.n_chunks):
-        found = problems.get(i)
-        if found:
-            first, *others = (found[name] for name in order if name in found)
-            damaged.append(ChunkDamage(i, *first, others=len(others)))
-        elif found is not None:
-            complete.append(i)
-    return StoreCheck(
-        lay.path, lay.n_chunks, tuple(complete), tuple(pending), tuple(damaged), checksums
-    )
-
-
-def _open_checked(path: Path, mode: str, flag: str = "--out") -> tuple[Any, dict[str, Any]]:
-    """The store's group and attributes; refuses stores without completion records."""
-    _, _, zarr = _import_stack()
-    attrs = _store_attrs(path, flag)
-    if attrs.get("integrity") != _INTEGRITY:
-        raise GridError(
-            f"{path}: made by an older motorider_pin, without chunk checksums; "
-            "compute it again into a new store"
-        )
-    try:
-        group = zarr.open_group(str(path), mode=mode)
-    except OSError as exc:
-        raise StoreAccessError(_os_problem("cannot open the store", path, exc)) from None
-    for name in (*_POINT_VARS, *_CHUNK_VARS, _RECORD, _FLAG, *attrs.get("coordinates", {})):
-        try:
-            group[name]
-        except OSError as exc:
-            raise StoreAccessError(_os_problem("cannot open", path / name, exc)) from None
-        except Exception as exc:
-            raise StoreDamagedError(
-                f"{path / name / 'zarr.json'}: the array's metadata is damaged "
-                f"({_decode_problem(exc)}); no resume repairs that: compute the sweep again "
-                "into a new store"
-            ) from None
-    return group, attrs
-
-
-def _check_coordinates(path: Path, group: Any, attrs: Mapping[str, Any]) -> list[ChunkDamage]:
-    """Coordinates (parameters, speeds, ...) against the digests recorded at creation."""
-    damaged = []
-    for name, digest in attrs.get("coordinates", {}).items():
-        try:
-            data = group[name][...]
-        except OSError as exc:
-            raise StoreAccessError(_os_problem("cannot read", path / name, exc)) from None
-        except Exception as exc:
-            damaged.append(
-                ChunkDamage(None, path / name, f"cannot be decoded ({_decode_problem(exc)})")
-            )
-            continue
-        if _digest(data) != digest:
-            damaged.append(ChunkDamage(None, path / name, "content differs from its checksum"))
-    return damaged
-
-
-def verify_sweep(store: str | Path, *, checksums: bool = True) -> StoreCheck:
-    """Check a sweep store without computing anything.
-
-    Every chunk with a completion flag must have a readable completion record, and every
-    array chunk named in it must exist with the recorded size and (with ``checksums``)
-    decode, through the codecs' own checksums, to content with the recorded SHA-256.
-
-    Parameters
-    ----------
-    store : str or pathlib.Path
-        The store folder.
-    checksums : bool, optional
-        Also read the content and compare checksums (default); else sizes only (fast).
-
-    Returns
-    -------
-    StoreCheck
-
-    Raises
-    ------
-    GridError
-        If ``store`` is not a sweep store (or one made without completion records).
-    StoreAccessError
-        If the store cannot be read (permissions, I/O errors).
-    StoreDamagedError
-        If an array's metadata is damaged (a store no resume repairs).
-    """
-    path = Path(store)
-    group, attrs = _open_checked(path, "r", "--verify")
-    check = _inspect(_layout(path, group, attrs, write=False), checksums=checksums)
-    coordinates = tuple(_check_coordinates(path, group, attrs))
-    return dataclasses.replace(check, coordinates=coordinates)
 
 
 def _clear_chunk(lay: _Layout, index: int) -> None:
@@ -719,142 +143,6 @@ def _describe_difference(old: Mapping[str, Any], new: Mapping[str, Any]) -> str:
         if po[k] != pn[k]:
             return f"values of '{k}'"
     return "definition"
-
-
-def open_sweep(store: str | Path, *, checksums: bool = False) -> Any:
-    """Open a sweep store as an :class:`xarray.Dataset` (lazy, Dask-backed).
-
-    Completed chunks are checked against their completion records first: file sizes (cheap,
-    no data read) and, with ``checksums``, the content (as :func:`verify_sweep`). Points of
-    chunks that are not complete have ``status`` ``pending``, those of damaged chunks
-    ``damaged``; both read as fill values (NaN, ``''``, -1) and ``complete`` (point) is
-    False for them. A resume (:func:`run_sweep`) recomputes both.
-
-    Parameters
-    ----------
-    store : str or pathlib.Path
-        The store folder.
-    checksums : bool, optional
-        Also compare the content of every chunk with its checksum (reads the whole store).
-
-    Raises
-    ------
-    GridError
-        If ``store`` is not a sweep store.
-    StoreAccessError
-        If the store cannot be read.
-    StoreDamagedError
-        If a coordinate or an array's metadata is damaged.
-    """
-    da, xr, _ = _import_stack()
-    path = Path(store)
-    group, attrs = _open_checked(path, "r", "store")
-    for damage in _check_coordinates(path, group, attrs):
-        raise StoreDamagedError(f"{damage}; run the sweep again to repair it")
-    lay = _layout(path, group, attrs, write=False)
-    check = _inspect(lay, checksums=checksums)
-    size, n = lay.size, lay.n
-    good = np.zeros(check.n_chunks, dtype=bool)
-    good[list(check.complete)] = True
-    try:
-        status = np.asarray(_read(lay, "status", slice(None))).astype(object)
-    except StoreAccessError:
-        raise
-    except Exception:  # some status chunk does not decode: read by chunk, name it damaged
-        status = np.full(n, "", dtype=object)
-        for i in np.flatnonzero(good):
-            try:
-                status[lay.span(i)] = np.asarray(_read(lay, "status", lay.span(i)))
-            except StoreAccessError:
-                raise
-            except Exception:
-                good[i] = False
-    labels = np.where(good, "", "pending").astype(object)
-    labels[[d.chunk for d in check.damaged]] = "damaged"
-    labels[[i for i in check.complete if not good[i]]] = "damaged"  # status does not decode
-    try:
-        ds = xr.open_zarr(str(path), consolidated=False)
-    except OSError as exc:
-        raise StoreAccessError(_os_problem("cannot read the store", path, exc)) from None
-    for name, (_, _, fill, _, _) in _POINT_VARS.items():  # chunks not complete: fill values
-        ds[name] = _only_blocks(da, ds[name], good, fill)
-    mask = np.repeat(good, size)[:n]
-    status[~mask] = np.repeat(labels, size)[:n][~mask]
-    ds["status"] = ("point", status.astype(_string_dtype()), ds["status"].attrs)
-    ds["complete"] = ("point", mask, {"long_name": "the point's chunk is complete"})
-    ds[_FLAG] = ("chunk", good.astype("i1"), ds[_FLAG].attrs)
-    order = [*_POINT_VARS, "complete", _FLAG, "chunk_seconds", "chunk_cpu_seconds"]
-    return ds[[name for name in order if name in ds.data_vars]]
-
-
-def _only_blocks(da: Any, var: Any, good: np.ndarray, fill: Any) -> Any:
-    """``var`` (dask, one block per chunk along ``point``) with bad blocks as fill values."""
-    if good.all():
-        return var
-    data = var.data
-    if data.numblocks[0] != good.size:
-        size = -(-data.shape[0] // good.size)
-        data = data.rechunk({0: size})
-    blocks = [
-        data.blocks[i]
-        if ok
-        else da.full(data.blocks[i].shape, fill, dtype=data.dtype, chunks=data.blocks[i].shape)
-        for i, ok in enumerate(good)
-    ]
-    return var.copy(data=da.concatenate(blocks, axis=0))
-
-
-def base_parameter_set(ds: Any) -> ParameterSet:
-    """The base parameter set a sweep store was made from (from its ``grid`` attribute).
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        From :func:`open_sweep`.
-
-    Raises
-    ------
-    motorider_pin.params.schema.ParameterError
-        If the stored values break a rule of this version's parameter checks.
-    """
-    model = json.loads(ds.attrs["grid"])["model"]
-    pset = ParameterSet(
-        model["name"], model["convention"], dict(model["values"]), model.get("source", "")
-    )
-    if model.get("options") and hasattr(pset, "with_options"):
-        pset = pset.with_options(**model["options"])
-    return pset.with_overrides({})
-
-
-def as_grid(ds: Any) -> Any:
-    """Reshape a ``mode: grid`` sweep to one dimension per swept parameter.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        From :func:`open_sweep`.
-
-    Returns
-    -------
-    xarray.Dataset
-        Point variables with dimensions ``(*parameter_names, ...)`` instead of ``point``.
-
-    Raises
-    ------
-    ValueError
-        If the sweep's mode is not ``grid``.
-    """
-    if ds.attrs.get("grid_mode") != "grid":
-        raise ValueError("as_grid needs a sweep of mode grid; use the 'point' dimension")
-    names = list(ds.attrs["parameter_names"])
-    per_chunk = ["chunk_complete", "chunk_seconds", "chunk_cpu_seconds", "point"]
-    point_only = ds.drop_vars(per_chunk, errors="ignore")
-    if len(names) == 1:
-        return point_only.swap_dims(point=names[0])
-    return point_only.set_index(point=names).unstack("point").transpose(*names, ...)
-
-
-# ================================================================================ running
 
 
 @dataclass(frozen=True)
@@ -1055,6 +343,63 @@ def run_sweep(
     if not isinstance(grid, SweepGrid):
         grid = load_grid(grid)
     path = Path(store)
+    requested = _checked_request(grid, path, workers, scheduler, client, chunk_size)
+    say = warn if warn is not None else _warn_stderr
+    run = _resume(grid, path, requested, say) if path.exists() else _new(grid, path, requested)
+    n_workers, t_compute = _compute(run, client, workers, scheduler, progress, on_chunk, say)
+    t_end = time.perf_counter()
+    n, size = grid.n_points, run.size
+    n_chunks = -(-n // size)
+    return SweepReport(
+        store=path,
+        n_points=n,
+        n_speeds=len(grid.speeds),
+        n_chunks=n_chunks,
+        chunk_size=size,
+        computed=tuple(sorted(run.computed)),
+        skipped=n_chunks - len(run.pending),
+        counts=_counts(run.lay, size, n),
+        workers=n_workers,
+        method=grid.method,
+        seconds=t_end - t_start,
+        compute_seconds=(t_end - t_compute) if run.pending else 0.0,
+        repaired=tuple(sorted(run.repaired)),
+    )
+
+
+@dataclass
+class _Run:
+    """One run of a sweep: its grid and store, the chunks to compute and those computed."""
+
+    grid: SweepGrid
+    path: Path
+    size: int  # points per chunk
+    pending: list[int]
+    n_modes: int
+    states: Sequence[str] | None  # for a new store (None: the store exists)
+    lay: _Layout | None = None  # None until the store is created
+    repaired: list[int] = field(default_factory=list)
+    computed: list[int] = field(default_factory=list)
+
+
+def _counts(lay: _Layout, size: int, n: int) -> dict[str, int]:
+    """Points by status in the complete chunks of the store."""
+    status = np.asarray(_read(lay, "status", slice(None)))
+    final = np.asarray(_read(lay, _FLAG, slice(None))) == 1
+    mask = np.repeat(final, size)[:n]
+    return {k: int(np.sum((status == k) & mask)) for k in ("ok", "invalid", "failed")}
+
+
+def _checked_request(
+    grid: SweepGrid,
+    path: Path,
+    workers: int | None,
+    scheduler: str | None,
+    client: Any,
+    chunk_size: int | None,
+) -> int | None:
+    """The chunk size asked for (None: the store's or the default), the arguments checked
+    and the store's folder writable."""
     if workers is not None and workers < 0:
         raise GridError(f"--workers {workers}: must be >= 0")
     if scheduler and (workers is not None or client is not None):
@@ -1070,44 +415,61 @@ def run_sweep(
     except ValueError as exc:
         raise GridError(f"--out {path}: {exc}") from None
     _import_stack()
+    return requested
 
-    say = warn if warn is not None else _warn_stderr
-    n = grid.n_points
+
+def _new(grid: SweepGrid, path: Path, requested: int | None) -> _Run:
+    """A run into a new store: every chunk pending (the store is created once connected)."""
+    size = requested or DEFAULT_CHUNK_SIZE
+    states, n_modes = _probe(grid)
+    return _Run(grid, path, size, list(range(-(-grid.n_points // size))), n_modes, states)
+
+
+def _resume(grid: SweepGrid, path: Path, requested: int | None, say: Callable[[str], None]) -> _Run:
+    """A run into an existing store of the same grid: damaged chunks cleared and pending."""
+    attrs = _store_attrs(path)
+    if attrs["fingerprint"] != grid.fingerprint:
+        diff = _describe_difference(json.loads(attrs["grid"]), grid.definition())
+        raise GridError(
+            f"--out {path}: the store holds a different sweep ({diff} differ); "
+            "use a new --out or the grid it was made with"
+        )
+    size = int(attrs["chunk_size"])
+    if requested is not None and requested != size:
+        raise GridError(
+            f"--chunk-size {requested}: the store {path} was made with chunk size {size}"
+        )
+    group, attrs = _open_checked(path, "r+")
+    lay = _layout(path, group, attrs, write=True)
+    _repair_coordinates(lay, attrs, grid, say)
+    check = _inspect(lay, checksums=True)
     repaired: list[int] = []
-    lay: _Layout | None = None
-    if path.exists():
-        attrs = _store_attrs(path)
-        if attrs["fingerprint"] != grid.fingerprint:
-            diff = _describe_difference(json.loads(attrs["grid"]), grid.definition())
-            raise GridError(
-                f"--out {path}: the store holds a different sweep ({diff} differ); "
-                "use a new --out or the grid it was made with"
-            )
-        size = int(attrs["chunk_size"])
-        if requested is not None and requested != size:
-            raise GridError(
-                f"--chunk-size {requested}: the store {path} was made with chunk size {size}"
-            )
-        group, attrs = _open_checked(path, "r+")
-        lay = _layout(path, group, attrs, write=True)
-        _repair_coordinates(lay, attrs, grid, say)
-        check = _inspect(lay, checksums=True)
-        for damage in check.damaged:  # one line per chunk, then its files go
-            say(f"{damage}; recomputing the chunk")
-            _clear_chunk(lay, damage.chunk)
-            repaired.append(damage.chunk)
-        pending = sorted([*check.pending, *repaired])
-        n_modes = int(group["mode"].shape[0])
-        if pending and grid.method == "parametric":
-            _probe(grid)  # refuse a model the parametric method does not reproduce, before work
-        states = None
-    else:
-        size = requested or DEFAULT_CHUNK_SIZE
-        states, n_modes = _probe(grid)
-        pending = list(range(-(-n // size)))
+    for damage in check.damaged:  # one line per chunk, then its files go
+        say(f"{damage}; recomputing the chunk")
+        _clear_chunk(lay, damage.chunk)
+        repaired.append(damage.chunk)
+    pending = sorted([*check.pending, *repaired])
+    n_modes = int(group["mode"].shape[0])
+    if pending and grid.method == "parametric":
+        _probe(grid)  # refuse a model the parametric method does not reproduce, before work
+    return _Run(grid, path, size, pending, n_modes, None, lay, repaired)
+
+
+def _compute(
+    run: _Run,
+    client: Any,
+    workers: int | None,
+    scheduler: str | None,
+    progress: bool | None,
+    on_chunk: Callable[[int], None] | None,
+    say: Callable[[str], None],
+) -> tuple[int, float]:
+    """Compute the pending chunks into the store (created first if new): the workers used
+    and when computing began (``time.perf_counter``)."""
+    grid, path, size, pending = run.grid, run.path, run.size, run.pending
+    n = grid.n_points
     n_chunks = -(-n // size)
-    computed: list[int] = []
-    job = _Job(grid.parameters, grid.names, grid.speeds, grid.method, n_modes, _CODE)
+    job = _Job(grid.parameters, grid.names, grid.speeds, grid.method, run.n_modes, _CODE)
     values = grid.values()
     distributed_run = bool(pending) and not (client is None and workers == 0)
     n_workers = 0
@@ -1123,14 +485,15 @@ def run_sweep(
                 client = own_client
             elif distributed_run:
                 n_workers = len(client.scheduler_info().get("workers", {}))
-            if lay is None:
-                _create_store(path, _template(grid, states or (), n_modes, size))
+            if run.lay is None:
+                _create_store(path, _template(grid, run.states or (), run.n_modes, size))
                 group, attrs = _open_checked(path, "r+")
-                lay = _layout(path, group, attrs, write=True)
+                run.lay = _layout(path, group, attrs, write=True)
+            lay = run.lay
 
             def write(index: int, res: PointResults) -> None:
                 _write_chunk(lay, index, res)
-                computed.append(index)
+                run.computed.append(index)
 
             from tqdm import tqdm
 
@@ -1164,26 +527,7 @@ def run_sweep(
                 own_client.close()
             if own_cluster is not None:
                 own_cluster.close()
-    t_end = time.perf_counter()
-    status = np.asarray(_read(lay, "status", slice(None)))
-    final = np.asarray(_read(lay, _FLAG, slice(None))) == 1
-    mask = np.repeat(final, size)[:n]
-    counts = {k: int(np.sum((status == k) & mask)) for k in ("ok", "invalid", "failed")}
-    return SweepReport(
-        store=path,
-        n_points=n,
-        n_speeds=len(grid.speeds),
-        n_chunks=n_chunks,
-        chunk_size=size,
-        computed=tuple(sorted(computed)),
-        skipped=n_chunks - len(pending),
-        counts=counts,
-        workers=n_workers,
-        method=grid.method,
-        seconds=t_end - t_start,
-        compute_seconds=(t_end - t_compute) if pending else 0.0,
-        repaired=tuple(sorted(repaired)),
-    )
+    return n_workers, t_compute
 
 
 def _repair_coordinates(
@@ -1394,6 +738,3 @@ def _quiet_worker_signals(client: Any) -> None:
 def _chunk_len(index: int, size: int, n: int) -> int:
     """Number of points in chunk ``index``."""
     return max(0, min(size, n - index * size))
-
-
-# ==================================================================================== CLI
