@@ -325,6 +325,51 @@ def parse_grid(text: str, origin: str = "<grid>", base_dir: Path | None = None) 
         One line naming the file, line and problem.
     """
     root = _read_nodes(text, origin)
+    model, pset = _read_model(root, origin, base_dir)
+    doc: dict[str, _Node] = root.value
+    speeds = _parse_speeds(doc.get("speeds"), origin)
+    method = "exact"
+    if "method" in doc:
+        method = _choice(doc["method"], METHODS, origin, "method")
+    chunk_size = None
+    if "chunk_size" in doc:
+        chunk_size = _integer(doc["chunk_size"], origin, "chunk_size", 1)
+
+    if "mode" in doc:
+        mode = _choice(doc["mode"], MODES, origin, "mode")
+    else:
+        mode = "random" if "sample" in doc else "grid"
+    samples, seed = 0, 0
+    if mode == "random":
+        samples, seed, names, axes = _random_axes(root, pset, origin)
+    else:
+        names, axes = _listed_axes(root, pset, origin, mode)
+    shape = (
+        [len(a) for a in axes] if mode == "grid" else [len(axes[0]) if mode == "list" else samples]
+    )
+    if math.prod(shape) > MAX_POINTS:
+        raise GridError(
+            f"{origin}: the grid has {math.prod(shape):,} points, more than {MAX_POINTS:,}; "
+            "split it into several sweeps"
+        )
+    return SweepGrid(
+        model=model,
+        parameters=pset,
+        speeds=tuple(float(v) for v in speeds),
+        mode=mode,
+        names=tuple(names),
+        axes=tuple(axes),
+        samples=samples,
+        seed=seed,
+        method=method,
+        chunk_size=chunk_size,
+        origin=origin,
+        text=text,
+    )
+
+
+def _read_model(root: _Node, origin: str, base_dir: Path | None) -> tuple[str, ParameterSet]:
+    """The grid document's top-level keys checked, and its model with the options it sets."""
     if not isinstance(root.value, dict):
         raise GridError(f"{origin}:{root.line}: a grid file must hold a mapping at its top level")
     doc: dict[str, _Node] = root.value
@@ -353,137 +398,116 @@ def parse_grid(text: str, origin: str = "<grid>", base_dir: Path | None = None) 
             except ParameterError as exc:
                 msg = str(exc).split(": ", 1)[-1]
                 raise GridError(f"{origin}:{node.line}: {key}: {msg}") from None
-    speeds = _parse_speeds(doc.get("speeds"), origin)
-    method = "exact"
-    if "method" in doc:
-        method = _choice(doc["method"], METHODS, origin, "method")
-    chunk_size = None
-    if "chunk_size" in doc:
-        chunk_size = _integer(doc["chunk_size"], origin, "chunk_size", 1)
+    return model, pset
 
-    if "mode" in doc:
-        mode = _choice(doc["mode"], MODES, origin, "mode")
+
+def _check_name(pset: ParameterSet, name: str, line: int, origin: str) -> None:
+    """A swept name is a parameter of the set (else the set's own explanation, and the
+    names close to it)."""
+    if name in pset.values:
+        return
+    try:  # the set's own rule for names, for its explanation
+        pset.with_overrides({name: 0.0})
+    except ParameterError as exc:
+        detail = _strip_set(str(exc))
     else:
-        mode = "random" if "sample" in doc else "grid"
+        return
+    extra = "" if "unknown parameter" in detail else f" ({detail})"
     what = f"the {pset.convention} set '{pset.name}'"
+    raise GridError(
+        f"{origin}:{line}: unknown parameter '{name}' for {what}{extra}; "
+        f"{_close_matches(name, list(pset.values))}"
+    )
 
-    def check_name(name: str, line: int) -> None:
-        if name in pset.values:
-            return
-        try:  # the set's own rule for names, for its explanation
-            pset.with_overrides({name: 0.0})
-        except ParameterError as exc:
-            detail = _strip_set(str(exc))
-        else:
-            return
-        extra = "" if "unknown parameter" in detail else f" ({detail})"
-        raise GridError(
-            f"{origin}:{line}: unknown parameter '{name}' for {what}{extra}; "
-            f"{_close_matches(name, list(pset.values))}"
-        )
 
-    samples, seed = 0, 0
+def _random_axes(
+    root: _Node, pset: ParameterSet, origin: str
+) -> tuple[int, int, list[str], list[tuple[float, ...]]]:
+    """Mode random: the number of samples, the seed, and each parameter's [low, high]."""
+    doc: dict[str, _Node] = root.value
+    seed = 0
     names: list[str] = []
     axes: list[tuple[float, ...]] = []
-    if mode == "random":
-        if "parameters" in doc:
-            raise GridError(
-                f"{origin}:{_key_line(root, 'parameters')}: mode random takes its ranges from "
-                "'sample: {n, seed, parameters: {name: [low, high]}}', not 'parameters:'"
-            )
-        if "sample" not in doc:
-            raise GridError(f"{origin}: mode random needs a 'sample:' block (n, seed, parameters)")
-        snode = doc["sample"]
-        if not isinstance(snode.value, dict):
-            raise GridError(
-                f"{origin}:{snode.line}: 'sample' must be a mapping (n, seed, parameters)"
-            )
-        for key in snode.value:
-            if key not in ("n", "seed", "parameters"):
-                raise GridError(
-                    f"{origin}:{_key_line(snode, key)}: unknown key 'sample.{key}' "
-                    "(allowed: n, seed, parameters)"
-                )
-        if "n" not in snode.value:
-            raise GridError(f"{origin}:{snode.line}: 'sample' needs 'n', the number of points")
-        samples = _integer(snode.value["n"], origin, "sample.n", 1)
-        if "seed" in snode.value:
-            seed = _integer(snode.value["seed"], origin, "sample.seed", 0)
-        pnode = snode.value.get("parameters")
-        if pnode is None or not isinstance(pnode.value, dict) or not pnode.value:
-            line = pnode.line if pnode is not None else snode.line
-            raise GridError(
-                f"{origin}:{line}: 'sample.parameters' must map parameter names to [low, high]"
-            )
-        for name, node in pnode.value.items():
-            check_name(name, _key_line(pnode, name))
-            if not isinstance(node.value, list) or len(node.value) != 2:
-                raise GridError(
-                    f"{origin}:{node.line}: parameter '{name}': a random range is [low, high], "
-                    f"got {_show(node)}"
-                )
-            lo = _number(node.value[0], origin, f"parameter '{name}' low")
-            hi = _number(node.value[1], origin, f"parameter '{name}' high")
-            if not lo < hi:
-                raise GridError(
-                    f"{origin}:{node.line}: parameter '{name}': bad range, low {lo!r} must be "
-                    f"below high {hi!r}"
-                )
-            names.append(name)
-            axes.append((lo, hi))
-    else:
-        if "sample" in doc:
-            raise GridError(
-                f"{origin}:{_key_line(root, 'sample')}: 'sample:' needs mode random "
-                f"(this grid has mode {mode})"
-            )
-        pnode = doc.get("parameters")
-        if (
-            pnode is None
-            or pnode.value is None
-            or (isinstance(pnode.value, dict) and not pnode.value)
-        ):
-            raise GridError(
-                f"{origin}:{pnode.line if pnode else root.line}: empty grid: 'parameters:' "
-                "must name at least one parameter to sweep"
-            )
-        if not isinstance(pnode.value, dict):
-            raise GridError(f"{origin}:{pnode.line}: 'parameters' must map names to values")
-        for name, node in pnode.value.items():
-            check_name(name, _key_line(pnode, name))
-            names.append(name)
-            axes.append(_parse_axis(name, node, origin, mode))
-        if mode == "list":
-            lengths = {len(a) for a in axes}
-            if len(lengths) > 1:
-                desc = ", ".join(f"{n}: {len(a)}" for n, a in zip(names, axes, strict=True))
-                raise GridError(
-                    f"{origin}:{_key_line(root, 'parameters')}: mode list zips the parameters, "
-                    "which need equal "
-                    f"numbers of values ({desc})"
-                )
-    shape = (
-        [len(a) for a in axes] if mode == "grid" else [len(axes[0]) if mode == "list" else samples]
-    )
-    if math.prod(shape) > MAX_POINTS:
+    if "parameters" in doc:
         raise GridError(
-            f"{origin}: the grid has {math.prod(shape):,} points, more than {MAX_POINTS:,}; "
-            "split it into several sweeps"
+            f"{origin}:{_key_line(root, 'parameters')}: mode random takes its ranges from "
+            "'sample: {n, seed, parameters: {name: [low, high]}}', not 'parameters:'"
         )
-    return SweepGrid(
-        model=model,
-        parameters=pset,
-        speeds=tuple(float(v) for v in speeds),
-        mode=mode,
-        names=tuple(names),
-        axes=tuple(axes),
-        samples=samples,
-        seed=seed,
-        method=method,
-        chunk_size=chunk_size,
-        origin=origin,
-        text=text,
-    )
+    if "sample" not in doc:
+        raise GridError(f"{origin}: mode random needs a 'sample:' block (n, seed, parameters)")
+    snode = doc["sample"]
+    if not isinstance(snode.value, dict):
+        raise GridError(f"{origin}:{snode.line}: 'sample' must be a mapping (n, seed, parameters)")
+    for key in snode.value:
+        if key not in ("n", "seed", "parameters"):
+            raise GridError(
+                f"{origin}:{_key_line(snode, key)}: unknown key 'sample.{key}' "
+                "(allowed: n, seed, parameters)"
+            )
+    if "n" not in snode.value:
+        raise GridError(f"{origin}:{snode.line}: 'sample' needs 'n', the number of points")
+    samples = _integer(snode.value["n"], origin, "sample.n", 1)
+    if "seed" in snode.value:
+        seed = _integer(snode.value["seed"], origin, "sample.seed", 0)
+    pnode = snode.value.get("parameters")
+    if pnode is None or not isinstance(pnode.value, dict) or not pnode.value:
+        line = pnode.line if pnode is not None else snode.line
+        raise GridError(
+            f"{origin}:{line}: 'sample.parameters' must map parameter names to [low, high]"
+        )
+    for name, node in pnode.value.items():
+        _check_name(pset, name, _key_line(pnode, name), origin)
+        if not isinstance(node.value, list) or len(node.value) != 2:
+            raise GridError(
+                f"{origin}:{node.line}: parameter '{name}': a random range is [low, high], "
+                f"got {_show(node)}"
+            )
+        lo = _number(node.value[0], origin, f"parameter '{name}' low")
+        hi = _number(node.value[1], origin, f"parameter '{name}' high")
+        if not lo < hi:
+            raise GridError(
+                f"{origin}:{node.line}: parameter '{name}': bad range, low {lo!r} must be "
+                f"below high {hi!r}"
+            )
+        names.append(name)
+        axes.append((lo, hi))
+    return samples, seed, names, axes
+
+
+def _listed_axes(
+    root: _Node, pset: ParameterSet, origin: str, mode: str
+) -> tuple[list[str], list[tuple[float, ...]]]:
+    """Modes grid and list: each parameter's values (list: zipped, equal numbers)."""
+    doc: dict[str, _Node] = root.value
+    names: list[str] = []
+    axes: list[tuple[float, ...]] = []
+    if "sample" in doc:
+        raise GridError(
+            f"{origin}:{_key_line(root, 'sample')}: 'sample:' needs mode random "
+            f"(this grid has mode {mode})"
+        )
+    pnode = doc.get("parameters")
+    if pnode is None or pnode.value is None or (isinstance(pnode.value, dict) and not pnode.value):
+        raise GridError(
+            f"{origin}:{pnode.line if pnode else root.line}: empty grid: 'parameters:' "
+            "must name at least one parameter to sweep"
+        )
+    if not isinstance(pnode.value, dict):
+        raise GridError(f"{origin}:{pnode.line}: 'parameters' must map names to values")
+    for name, node in pnode.value.items():
+        _check_name(pset, name, _key_line(pnode, name), origin)
+        names.append(name)
+        axes.append(_parse_axis(name, node, origin, mode))
+    if mode == "list":
+        lengths = {len(a) for a in axes}
+        if len(lengths) > 1:
+            desc = ", ".join(f"{n}: {len(a)}" for n, a in zip(names, axes, strict=True))
+            raise GridError(
+                f"{origin}:{_key_line(root, 'parameters')}: mode list zips the parameters, "
+                "which need equal "
+                f"numbers of values ({desc})"
+            )
+    return names, axes
 
 
 def _parse_speeds(node: _Node | None, origin: str) -> np.ndarray:

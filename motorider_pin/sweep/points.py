@@ -141,6 +141,42 @@ def compute_points(
     speeds = np.asarray(speeds, dtype=float).ravel()
     k, ns = values.shape[0], speeds.size
     fast = _parametric_for(base) if method == "parametric" else None
+    status, reason, sweeps = _sweep_points(base, names, values, speeds, fast)
+    if sweeps:
+        nm = next(iter(sweeps.values())).eigenvalues.shape[1]
+    elif n_modes is not None:
+        nm = n_modes
+    elif fast is not None:
+        nm = len(fast.states)
+    else:  # no valid point: size the mode axis from the base model
+        nm = len(ReducedDynamics(build_vehicle(base)).states)
+    eig, labels, crit, ranges, n_ranges = _tabulate(sweeps, k, ns, nm)
+    return PointResults(
+        names=names,
+        values=values,
+        speeds=speeds,
+        status=status,
+        reason=reason,
+        eigenvalues=eig,
+        labels=labels,
+        critical_speeds=crit,
+        stable_ranges=ranges,
+        n_stable_ranges=n_ranges,
+        seconds=time.perf_counter() - t0,
+        cpu_seconds=time.process_time() - c0,
+    )
+
+
+def _sweep_points(
+    base: ParameterSet,
+    names: tuple[str, ...],
+    values: np.ndarray,
+    speeds: np.ndarray,
+    fast: ReducedDynamics | None,
+) -> tuple[np.ndarray, np.ndarray, dict[int, Any]]:
+    """Status and reason of each point, and the eigen-sweep of each valid one (``fast``: the
+    parametric dynamics, else a model built per point)."""
+    k = values.shape[0]
     status = np.full(k, "", dtype=object)
     reason = np.full(k, "", dtype=object)
     sweeps: dict[int, Any] = {}
@@ -161,14 +197,14 @@ def compute_points(
             reason[i] = f"{type(exc).__name__}: {exc}".splitlines()[0]
             continue
         status[i] = "ok"
-    if sweeps:
-        nm = next(iter(sweeps.values())).eigenvalues.shape[1]
-    elif n_modes is not None:
-        nm = n_modes
-    elif fast is not None:
-        nm = len(fast.states)
-    else:  # no valid point: size the mode axis from the base model
-        nm = len(ReducedDynamics(build_vehicle(base)).states)
+    return status, reason, sweeps
+
+
+def _tabulate(
+    sweeps: dict[int, Any], k: int, ns: int, nm: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The sweeps as arrays over ``k`` points (fill values where none): eigenvalues [1/s],
+    labels, critical speeds [m/s], self-stable ranges [m/s] and their number."""
     eig = np.full((k, ns, nm), complex(np.nan, np.nan))
     labels = np.full((k, nm), "", dtype=object)
     crit = np.full((k, len(CRITICAL)), np.nan)
@@ -183,17 +219,4 @@ def compute_points(
         n_ranges[i] = len(sweep.stable_speed_ranges)
         for j, (lo, hi) in enumerate(sweep.stable_speed_ranges[:MAX_STABLE_RANGES]):
             ranges[i, j] = lo, hi
-    return PointResults(
-        names=names,
-        values=values,
-        speeds=speeds,
-        status=status,
-        reason=reason,
-        eigenvalues=eig,
-        labels=labels,
-        critical_speeds=crit,
-        stable_ranges=ranges,
-        n_stable_ranges=n_ranges,
-        seconds=time.perf_counter() - t0,
-        cpu_seconds=time.process_time() - c0,
-    )
+    return eig, labels, crit, ranges, n_ranges
