@@ -32,6 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -205,6 +206,11 @@ def build_rider(
 ) -> RiderModel:
     """Pose the rider and build the chosen fidelity.
 
+    The build is staged: the bodies (every segment posed, :func:`_define_bodies`), then for
+    the biomechanical rider the kinematics (links and joints, :func:`_define_kinematics`),
+    the loads (a passive element per joint, :func:`_define_loads`) and the constraints (the
+    hands' loop closures, :func:`_define_constraints`).
+
     Parameters
     ----------
     values : mapping
@@ -221,15 +227,82 @@ def build_rider(
     PostureError
         If the hands cannot reach the grips.
     """
+    posture = _define_bodies(values)
+    if fidelity == "rigid":
+        return _rigid_rider(posture)
+    if fidelity == "upper_body":
+        return _upper_body_rider(posture, steer_axis_tilt)
+    if fidelity != "biomechanical":
+        raise PostureError(f"unknown rider fidelity '{fidelity}' (known: {', '.join(FIDELITIES)})")
+    links = _define_kinematics(posture)
+    passive, groups = _define_loads(links, posture.r)
+    closures = _define_constraints(posture, hand_closure)
+    return RiderModel(
+        fidelity, tuple(links), (), tuple(passive), tuple(closures), posture.segments, groups
+    )
+
+
+@dataclass(frozen=True)
+class _Posture:
+    """The rider's bodies posed for riding, with their visuals and the joint points the links
+    are placed at (design posture, world-aligned REP-103 axes, origin at the rear contact
+    point; positions in m)."""
+
+    r: Mapping[str, float]  # the rider.* values by their short name
+    waist: np.ndarray
+    hip_mid: np.ndarray
+    suprasternale: np.ndarray
+    neck_top: np.ndarray
+    hip_axis: np.ndarray  # the hips' revolute axis (the knee moves sideways)
+    arms: Mapping[str, Mapping[str, Any]]  # by side: S, E, G, upper_arm, forearm, elbow_axis
+    legs: Mapping[str, Mapping[str, Any]]  # by side: H, K, ankle, thigh, shank
+    segments: dict[str, RigidBody]
+    visuals: Mapping[str, tuple[Visual, ...]]
+
+
+def _define_bodies(values: Mapping[str, float]) -> _Posture:
+    """Every segment, posed: trunk, neck and head, arms reaching the grips, legs."""
     r = {k.split(".", 1)[1]: float(v) for k, v in values.items() if k.startswith("rider.")}
     hb = {k.split(".", 1)[1]: float(v) for k, v in values.items() if k.startswith("handlebar.")}
     m, H = r["mass"], r["height"]
     k = H / REFERENCE_STATURE
-    T = DE_LEVA_MALE
     pitch = r["pitch"]
     up = np.array([np.sin(pitch), 0.0, np.cos(pitch)])  # trunk axis, pitched forward
     W = np.array([r["waist_x"], 0.0, r["waist_z"]])  # waist: lower body / upper body joint
+    trunk, points = _trunk(r, m, H, k, up, W)
+    hip_mid, suprasternale, neck_top, head_top = points
+    arms = _arms(r, hb, m, H, k, suprasternale)
+    legs, hip_axis = _legs(r, m, H, k, hip_mid)
+    segments: dict[str, RigidBody] = dict(trunk)
+    for side in ("left", "right"):
+        segments[f"upper_arm_{side}"] = arms[side]["upper_arm"]
+        segments[f"forearm_{side}"] = arms[side]["forearm"]
+        segments[f"upper_leg_{side}"] = legs[side]["thigh"]
+        segments[f"lower_leg_{side}"] = legs[side]["shank"]
 
+    cyl = r["limb_radius"]
+    vis = {
+        "lower_body": (Visual("cylinder", _t(hip_mid), _t(W), 0.13 * k),),
+        "upper_body": (Visual("cylinder", _t(W), _t(suprasternale), 0.14 * k),),
+        "neck": (Visual("cylinder", _t(suprasternale), _t(neck_top), 0.05 * k),),
+        "head": (Visual("sphere", _t(0.5 * (neck_top + head_top)), radius=0.11 * k),),
+    }
+    for side in ("left", "right"):
+        a, lg = arms[side], legs[side]
+        vis[f"upper_arm_{side}"] = (Visual("cylinder", _t(a["S"]), _t(a["E"]), cyl),)
+        vis[f"forearm_{side}"] = (Visual("cylinder", _t(a["E"]), _t(a["G"]), 0.8 * cyl),)
+        vis[f"upper_leg_{side}"] = (Visual("cylinder", _t(lg["H"]), _t(lg["K"]), 1.4 * cyl),)
+        vis[f"lower_leg_{side}"] = (Visual("cylinder", _t(lg["K"]), _t(lg["ankle"]), cyl),)
+    return _Posture(r, W, hip_mid, suprasternale, neck_top, hip_axis, arms, legs, segments, vis)
+
+
+def _trunk(
+    r: Mapping[str, float], m: float, H: float, k: float, up: np.ndarray, W: np.ndarray
+) -> tuple[dict[str, RigidBody], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """Lower body, upper body, neck and head (rider mass ``m`` [kg], stature ``H`` [m],
+    ``k = H`` over the reference stature, trunk axis ``up``, waist ``W`` [m]); and the hips'
+    midpoint, the suprasternale, the neck's top and the head's top [m]."""
+    T = DE_LEVA_MALE
     # Trunk: lower trunk (de Leva LPT) below the waist; above it the seed's upper body.
     l_lpt = T["lower_trunk"].length * k
     hip_mid = W - l_lpt * up
@@ -260,12 +333,26 @@ def build_rider(
         np.array([0.0, 0.0, -1.0]),
         mass_fraction=T["head"].mass - neck_frac,
     )
+    bodies = {"lower_body": lower_body, "upper_body": upper_body, "neck": neck, "head": head}
+    return bodies, (hip_mid, suprasternale, neck_top, head_top)
 
+
+def _arms(
+    r: Mapping[str, float],
+    hb: Mapping[str, float],
+    m: float,
+    H: float,
+    k: float,
+    suprasternale: np.ndarray,
+) -> dict[str, dict[str, Any]]:
+    """Each arm reaching its grip (``hb``: the handlebar's values [m]): shoulder ``S``, elbow
+    ``E``, grip ``G`` [m], the upper arm, the forearm, the elbow's axis."""
+    T = DE_LEVA_MALE
     # Arms to the grips; hands rigid with the forearms, gripping at the hand's mass centre.
     l_ua = T["upper_arm"].length * k
     l_fa = T["forearm"].length * k
     grip_offset = T["hand"].com * T["hand"].length * k
-    arms: dict[str, dict[str, object]] = {}
+    arms: dict[str, dict[str, Any]] = {}
     for side, s in (("left", 1.0), ("right", -1.0)):
         S = suprasternale + np.array([0.0, s * r["shoulder_half_width"], 0.0])
         G = np.array([hb["x"], s * hb["half_width"], hb["z"]])
@@ -281,13 +368,21 @@ def build_rider(
         )
         axis = _unit(np.cross(E - S, G - E))
         arms[side] = {"S": S, "E": E, "G": G, "upper_arm": ua, "forearm": fa, "elbow_axis": axis}
+    return arms
 
+
+def _legs(
+    r: Mapping[str, float], m: float, H: float, k: float, hip_mid: np.ndarray
+) -> tuple[dict[str, dict[str, Any]], np.ndarray]:
+    """Each leg: hip ``H``, knee ``K``, ankle [m], the thigh, the shank with the foot; and
+    the hips' revolute axis."""
+    T = DE_LEVA_MALE
     # Legs: thighs forward and down, shanks down and back; feet rigid with the shanks.
     theta_t, theta_s = r["thigh_angle"], r["shank_angle"]
     d_thigh = np.array([np.cos(theta_t), 0.0, -np.sin(theta_t)])
     d_shank = np.array([-np.sin(theta_s), 0.0, -np.cos(theta_s)])
     hip_axis = np.array([np.sin(theta_t), 0.0, np.cos(theta_t)])  # knee moves sideways
-    legs: dict[str, dict[str, object]] = {}
+    legs: dict[str, dict[str, Any]] = {}
     for side, s in (("left", 1.0), ("right", -1.0)):
         Hj = hip_mid + np.array([0.0, s * r["hip_half_width"], 0.0])
         K = Hj + T["thigh"].length * k * d_thigh
@@ -298,87 +393,78 @@ def build_rider(
         )
         shank = compose([segment_body(T["shank"], m, H, K, d_shank), foot])
         legs[side] = {"H": Hj, "K": K, "ankle": ankle, "thigh": thigh, "shank": shank}
+    return legs, hip_axis
 
-    segments: dict[str, RigidBody] = {
-        "lower_body": lower_body,
-        "upper_body": upper_body,
-        "neck": neck,
-        "head": head,
-    }
-    for side in ("left", "right"):
-        segments[f"upper_arm_{side}"] = arms[side]["upper_arm"]
-        segments[f"forearm_{side}"] = arms[side]["forearm"]
-        segments[f"upper_leg_{side}"] = legs[side]["thigh"]
-        segments[f"lower_leg_{side}"] = legs[side]["shank"]
 
-    cyl = r["limb_radius"]
-    vis = {
-        "lower_body": (Visual("cylinder", _t(hip_mid), _t(W), 0.13 * k),),
-        "upper_body": (Visual("cylinder", _t(W), _t(suprasternale), 0.14 * k),),
-        "neck": (Visual("cylinder", _t(suprasternale), _t(neck_top), 0.05 * k),),
-        "head": (Visual("sphere", _t(0.5 * (neck_top + head_top)), radius=0.11 * k),),
-    }
-    for side in ("left", "right"):
-        a, lg = arms[side], legs[side]
-        vis[f"upper_arm_{side}"] = (Visual("cylinder", _t(a["S"]), _t(a["E"]), cyl),)
-        vis[f"forearm_{side}"] = (Visual("cylinder", _t(a["E"]), _t(a["G"]), 0.8 * cyl),)
-        vis[f"upper_leg_{side}"] = (Visual("cylinder", _t(lg["H"]), _t(lg["K"]), 1.4 * cyl),)
-        vis[f"lower_leg_{side}"] = (Visual("cylinder", _t(lg["K"]), _t(lg["ankle"]), cyl),)
+def _rigid_rider(p: _Posture) -> RiderModel:
+    """Every segment lumped into the rear frame; the arms a steer spring-damper."""
+    r, segments = p.r, p.segments
+    return RiderModel(
+        "rigid",
+        (),
+        tuple(segments.values()),
+        (PassiveElement("arms", {"steer": 1.0}, r["arm_stiffness"], r["arm_damping"]),),
+        (),
+        segments,
+        {},
+        tuple(v for vs in p.visuals.values() for v in vs),
+    )
 
+
+def _upper_body_rider(p: _Posture, steer_axis_tilt: float) -> RiderModel:
+    """The upper body (with head, neck and arms) on a lean hinge at the waist; the arms a
+    steer spring-damper relative to it; the rest lumped into the rear frame."""
+    r, segments, vis = p.r, p.segments, p.visuals
     K_a, C_a = r["arm_stiffness"], r["arm_damping"]
     K_phi, C_phi = r["lean_stiffness"], r["lean_damping"]
-    groups: dict[str, str] = {}
+    upper = compose(
+        [segments["upper_body"], segments["neck"], segments["head"]]
+        + [segments[f"{q}_{s}"] for q in ("upper_arm", "forearm") for s in ("left", "right")]
+    )
+    rear = [segments["lower_body"]] + [
+        segments[f"{q}_{s}"] for q in ("upper_leg", "lower_leg") for s in ("left", "right")
+    ]
+    link = LinkSpec(
+        "upper_body",
+        "rear_frame",
+        _t(p.waist),
+        (JointSpec("rider_lean", "revolute", X),),
+        upper,
+        vis["upper_body"]
+        + vis["neck"]
+        + vis["head"]
+        + tuple(
+            v for s in ("left", "right") for q in ("upper_arm", "forearm") for v in vis[f"{q}_{s}"]
+        ),
+    )
+    passive = (
+        PassiveElement("rider_lean", {"rider_lean": 1.0}, K_phi, C_phi),
+        PassiveElement(
+            "arms", {"steer": 1.0, "rider_lean": float(np.sin(steer_axis_tilt))}, K_a, C_a
+        ),
+    )
+    legs = tuple(
+        v
+        for q in ("upper_leg", "lower_leg")
+        for side in ("left", "right")
+        for v in vis[f"{q}_{side}"]
+    )
+    return RiderModel(
+        "upper_body",
+        (link,),
+        tuple(rear),
+        passive,
+        (),
+        segments,
+        {"rider_lean": "rider lean"},
+        vis["lower_body"] + legs,
+    )
 
-    if fidelity == "rigid":
-        return RiderModel(
-            fidelity,
-            (),
-            tuple(segments.values()),
-            (PassiveElement("arms", {"steer": 1.0}, K_a, C_a),),
-            (),
-            segments,
-            groups,
-            tuple(v for vs in vis.values() for v in vs),
-        )
 
-    if fidelity == "upper_body":
-        upper = compose(
-            [upper_body, neck, head]
-            + [segments[f"{p}_{s}"] for p in ("upper_arm", "forearm") for s in ("left", "right")]
-        )
-        rear = [lower_body] + [
-            segments[f"{p}_{s}"] for p in ("upper_leg", "lower_leg") for s in ("left", "right")
-        ]
-        link = LinkSpec(
-            "upper_body",
-            "rear_frame",
-            _t(W),
-            (JointSpec("rider_lean", "revolute", X),),
-            upper,
-            vis["upper_body"]
-            + vis["neck"]
-            + vis["head"]
-            + tuple(
-                v
-                for s in ("left", "right")
-                for p in ("upper_arm", "forearm")
-                for v in vis[f"{p}_{s}"]
-            ),
-        )
-        passive = (
-            PassiveElement("rider_lean", {"rider_lean": 1.0}, K_phi, C_phi),
-            PassiveElement(
-                "arms", {"steer": 1.0, "rider_lean": float(np.sin(steer_axis_tilt))}, K_a, C_a
-            ),
-        )
-        legs = tuple(v for p in ("upper_leg", "lower_leg") for side in ("left", "right")
-                     for v in vis[f"{p}_{side}"])
-        return RiderModel(fidelity, (link,), tuple(rear), passive, (), segments,
-                          {"rider_lean": "rider lean"}, vis["lower_body"] + legs)
-
-    if fidelity != "biomechanical":
-        raise PostureError(f"unknown rider fidelity '{fidelity}' (known: {', '.join(FIDELITIES)})")
-
+def _define_kinematics(p: _Posture) -> list[LinkSpec]:
+    """The biomechanical rider's links and joints (Table 1): pelvis, lower body, upper body,
+    neck, head, then per side the upper arm, forearm, upper leg and lower leg."""
+    seg, vis, hip_mid, W = p.segments, p.visuals, p.hip_mid, p.waist
     links: list[LinkSpec] = [
         # Table 1's planar pelvis-saddle joint: its two translations. Its rotation (about the
         # vertical) would be coaxial with the lower body's spherical yaw through the massless
@@ -395,7 +481,7 @@ def build_rider(
             "pelvis",
             _t(hip_mid),
             _spherical("lower_body"),
-            lower_body,
+            seg["lower_body"],
             vis["lower_body"],
         ),
         LinkSpec(
@@ -403,102 +489,110 @@ def build_rider(
             "lower_body",
             _t(W),
             (JointSpec("waist_lean", "revolute", X),),
-            upper_body,
+            seg["upper_body"],
             vis["upper_body"],
         ),
         LinkSpec(
             "neck",
             "upper_body",
-            _t(suprasternale),
+            _t(p.suprasternale),
             (JointSpec("neck_pitch", "revolute", Y),),
-            neck,
+            seg["neck"],
             vis["neck"],
         ),
-        LinkSpec("head", "neck", _t(neck_top), _spherical("head"), head, vis["head"]),
+        LinkSpec("head", "neck", _t(p.neck_top), _spherical("head"), seg["head"], vis["head"]),
     ]
-    closures: list[HandClosure] = []
     for side in ("left", "right"):
-        a, lg = arms[side], legs[side]
+        links += _limb_links(p, side)
+    return links
+
+
+def _limb_links(p: _Posture, side: str) -> list[LinkSpec]:
+    """One side's upper arm, forearm (shoulder spherical, elbow revolute), upper leg and
+    lower leg (hip revolute, knee spherical)."""
+    vis = p.visuals
+    a, lg = p.arms[side], p.legs[side]
+    elbow = JointSpec(f"elbow_{side}", "revolute", _t(a["elbow_axis"]))
+    hip = JointSpec(f"hip_{side}", "revolute", _t(p.hip_axis))
+    return [
+        LinkSpec(
+            f"upper_arm_{side}",
+            "upper_body",
+            _t(a["S"]),
+            _spherical(f"shoulder_{side}"),
+            a["upper_arm"],
+            vis[f"upper_arm_{side}"],
+        ),
+        LinkSpec(
+            f"forearm_{side}",
+            f"upper_arm_{side}",
+            _t(a["E"]),
+            (elbow,),
+            a["forearm"],
+            vis[f"forearm_{side}"],
+        ),
+        LinkSpec(
+            f"upper_leg_{side}",
+            "lower_body",
+            _t(lg["H"]),
+            (hip,),
+            lg["thigh"],
+            vis[f"upper_leg_{side}"],
+        ),
+        LinkSpec(
+            f"lower_leg_{side}",
+            f"upper_leg_{side}",
+            _t(lg["K"]),
+            _spherical(f"knee_{side}"),
+            lg["shank"],
+            vis[f"lower_leg_{side}"],
+        ),
+    ]
+
+
+#: Which parameters give a rider joint's spring-damper (``rider.{key}_stiffness`` and
+#: ``_damping``), and its coordinate group, by the joint's name prefix.
+_JOINT_LOADS = {
+    "pelvis_x": ("pelvis_slide", "rider fore-aft"),
+    "pelvis_y": ("pelvis_slide", "rider lateral"),
+    "lower_body": ("lumbar", "rider lower body"),
+    "waist": ("lean", "rider lean"),
+    "neck": ("neck", "rider head"),
+    "head": ("head", "rider head"),
+    "shoulder": ("arm", "rider arms"),
+    "elbow": ("arm", "rider arms"),
+    "hip": ("hip", "rider legs"),
+    "knee": ("knee", "rider legs"),
+}
+
+
+def _define_loads(
+    links: list[LinkSpec], r: Mapping[str, float]
+) -> tuple[list[PassiveElement], dict[str, str]]:
+    """A passive spring-damper at every rider joint, and each joint's coordinate group."""
+    passive = []
+    groups: dict[str, str] = {}
+    for c in (j.name for link in links for j in link.joints):
+        key, group = next(v for prefix, v in _JOINT_LOADS.items() if c.startswith(prefix))
+        passive.append(PassiveElement(c, {c: 1.0}, r[f"{key}_stiffness"], r[f"{key}_damping"]))
+        groups[c] = group
+    return passive, groups
+
+
+def _define_constraints(p: _Posture, hand_closure: str) -> list[HandClosure]:
+    """The hands closed on the grips (``hand_closure``: spherical or revolute about y); each
+    closure's candidate coordinates to solve for are its arm's shoulder and elbow."""
+    closures = []
+    for side in ("left", "right"):
         shoulder = _spherical(f"shoulder_{side}")
-        elbow = JointSpec(f"elbow_{side}", "revolute", _t(a["elbow_axis"]))
-        links += [
-            LinkSpec(
-                f"upper_arm_{side}",
-                "upper_body",
-                _t(a["S"]),
-                shoulder,
-                a["upper_arm"],
-                vis[f"upper_arm_{side}"],
-            ),
-            LinkSpec(
-                f"forearm_{side}",
-                f"upper_arm_{side}",
-                _t(a["E"]),
-                (elbow,),
-                a["forearm"],
-                vis[f"forearm_{side}"],
-            ),
-            LinkSpec(
-                f"upper_leg_{side}",
-                "lower_body",
-                _t(lg["H"]),
-                (JointSpec(f"hip_{side}", "revolute", _t(hip_axis)),),
-                lg["thigh"],
-                vis[f"upper_leg_{side}"],
-            ),
-            LinkSpec(
-                f"lower_leg_{side}",
-                f"upper_leg_{side}",
-                _t(lg["K"]),
-                _spherical(f"knee_{side}"),
-                lg["shank"],
-                vis[f"lower_leg_{side}"],
-            ),
-        ]
         closures.append(
             HandClosure(
                 f"hand_{side}",
                 f"forearm_{side}",
-                _t(a["G"]),
+                _t(p.arms[side]["G"]),
                 hand_closure,
                 Y,
-                (*(j.name for j in shoulder), elbow.name),
+                (*(j.name for j in shoulder), f"elbow_{side}"),
             )
         )
-
-    def group_of(name: str) -> str:
-        for prefix, label in (
-            ("pelvis_y", "rider lateral"),
-            ("pelvis_x", "rider fore-aft"),
-            ("lower_body", "rider lower body"),
-            ("waist", "rider lean"),
-            ("neck", "rider head"),
-            ("head", "rider head"),
-            ("shoulder", "rider arms"),
-            ("elbow", "rider arms"),
-            ("hip", "rider legs"),
-            ("knee", "rider legs"),
-        ):
-            if name.startswith(prefix):
-                return label
-        return name
-
-    stiffness = {
-        "pelvis_x": ("pelvis_slide", "N/m"),
-        "pelvis_y": ("pelvis_slide", "N/m"),
-        "lower_body": ("lumbar", ""),
-        "waist": ("lean", ""),
-        "neck": ("neck", ""),
-        "head": ("head", ""),
-        "shoulder": ("arm", ""),
-        "elbow": ("arm", ""),
-        "hip": ("hip", ""),
-        "knee": ("knee", ""),
-    }
-    passive = []
-    coords = [j.name for link in links for j in link.joints]
-    for c in coords:
-        key = next(v[0] for p, v in stiffness.items() if c.startswith(p))
-        passive.append(PassiveElement(c, {c: 1.0}, r[f"{key}_stiffness"], r[f"{key}_damping"]))
-        groups[c] = group_of(c)
-    return RiderModel(fidelity, tuple(links), (), tuple(passive), tuple(closures), segments, groups)
+    return closures
