@@ -263,104 +263,123 @@ def parse_road_text(text: str, origin: str = "<road>") -> Road:
         raise ParameterError(yaml_syntax_error(origin, exc)) from None
     if not isinstance(doc, dict):
         raise ParameterError(f"{origin}:1: a road file holds a mapping (slope, bank, ...)")
-    lines = _yaml_key_lines(text, origin)
+    keys = _RoadKeys(origin, _yaml_key_lines(text, origin))
+    keys.check(doc, _KEYS, "")
+    if not isinstance(doc.get("source"), str) or not doc["source"].strip():
+        raise ParameterError(f"{keys.where('source')}: a road file needs 'source', a text saying"
+                             " where the road comes from")
+    slope = keys.number("slope", doc.get("slope", 0.0))
+    bank = keys.number("bank", doc.get("bank", 0.0))
+    if not abs(bank) < 0.5 * math.pi:
+        raise ParameterError(f"{keys.where('bank')}: road key 'bank' must lie in (-pi/2, pi/2)"
+                             f" rad, got {plain(bank)}")
+    station = height = lateral = None
+    if "profile" in doc:
+        station, height, lateral = _profile(doc["profile"], keys)
+    random = _random(doc["random"], keys) if "random" in doc else None
+    return Road(slope=slope, bank=bank, station=station, height=height,
+                lateral_slope=lateral, random=random, source=doc["source"].strip(),
+                origin=origin)
 
-    def where(key: str) -> str:
-        return f"{origin}:{lines.get(key, 1)}"
 
-    def check_keys(mapping: dict, allowed: set, prefix: str) -> None:
+class _RoadKeys:
+    """Reading a road document's values, each error naming the key's file and line."""
+
+    def __init__(self, origin: str, lines: dict[str, int]) -> None:
+        self.origin, self.lines = origin, lines
+
+    def where(self, key: str) -> str:
+        return f"{self.origin}:{self.lines.get(key, 1)}"
+
+    def check(self, mapping: dict, allowed: set, prefix: str) -> None:
+        """Every key of ``mapping`` is one of ``allowed`` (else the closest, and the known)."""
         for k in mapping:
             if str(k) not in allowed:
                 close = did_you_mean(str(k), sorted(allowed))
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 raise ParameterError(
-                    f"{where(prefix + str(k))}: unknown road key '{prefix}{k}'{hint};"
+                    f"{self.where(prefix + str(k))}: unknown road key '{prefix}{k}'{hint};"
                     f" known: {', '.join(sorted(allowed))}"
                 )
 
-    def number(key: str, value: Any) -> float:
+    def number(self, key: str, value: Any) -> float:
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ParameterError(f"{where(key)}: road key '{key}' must be a number, got"
+            raise ParameterError(f"{self.where(key)}: road key '{key}' must be a number, got"
                                  f" {value!r}")
         if not math.isfinite(value):
-            raise ParameterError(f"{where(key)}: road key '{key}' must be finite, got {value}")
+            raise ParameterError(
+                f"{self.where(key)}: road key '{key}' must be finite, got {value}"
+            )
         return float(value)
 
-    def numbers(key: str, value: Any) -> np.ndarray:
+    def numbers(self, key: str, value: Any) -> np.ndarray:
         if not isinstance(value, list) or not value:
-            raise ParameterError(f"{where(key)}: road key '{key}' must be a list of numbers")
-        return np.array([number(key, v) for v in value])
+            raise ParameterError(f"{self.where(key)}: road key '{key}' must be a list of numbers")
+        return np.array([self.number(key, v) for v in value])
 
-    check_keys(doc, _KEYS, "")
-    if not isinstance(doc.get("source"), str) or not doc["source"].strip():
-        raise ParameterError(f"{where('source')}: a road file needs 'source', a text saying"
-                             " where the road comes from")
-    slope = number("slope", doc.get("slope", 0.0))
-    bank = number("bank", doc.get("bank", 0.0))
-    if not abs(bank) < 0.5 * math.pi:
-        raise ParameterError(f"{where('bank')}: road key 'bank' must lie in (-pi/2, pi/2) rad,"
-                             f" got {plain(bank)}")
-    station = height = lateral = None
-    if "profile" in doc:
-        prof = doc["profile"]
-        if not isinstance(prof, dict):
-            raise ParameterError(f"{where('profile')}: 'profile' must be a mapping with"
-                                 " station and height")
-        check_keys(prof, _PROFILE_KEYS, "profile.")
-        for k in ("station", "height"):
-            if k not in prof:
-                raise ParameterError(f"{where('profile')}: 'profile' needs '{k}'")
-        station = numbers("profile.station", prof["station"])
-        if len(station) < 2:
-            raise ParameterError(f"{where('profile.station')}: 'profile.station' needs at"
-                                 " least 2 stations")
-        bad = np.flatnonzero(np.diff(station) <= 0.0)
-        if bad.size:
-            i = int(bad[0])
+
+def _profile(
+    prof: Any, keys: _RoadKeys
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """``profile``: stations [m] (strictly increasing), heights [m], lateral slopes [rad]."""
+    lateral = None
+    if not isinstance(prof, dict):
+        raise ParameterError(f"{keys.where('profile')}: 'profile' must be a mapping with"
+                             " station and height")
+    keys.check(prof, _PROFILE_KEYS, "profile.")
+    for k in ("station", "height"):
+        if k not in prof:
+            raise ParameterError(f"{keys.where('profile')}: 'profile' needs '{k}'")
+    station = keys.numbers("profile.station", prof["station"])
+    if len(station) < 2:
+        raise ParameterError(f"{keys.where('profile.station')}: 'profile.station' needs at"
+                             " least 2 stations")
+    bad = np.flatnonzero(np.diff(station) <= 0.0)
+    if bad.size:
+        i = int(bad[0])
+        raise ParameterError(
+            f"{keys.where('profile.station')}: 'profile.station' must be strictly increasing:"
+            f" station {i + 2} ({plain(station[i + 1])} m) does not come after station"
+            f" {i + 1} ({plain(station[i])} m)"
+        )
+    height = keys.numbers("profile.height", prof["height"])
+    if "lateral_slope" in prof:
+        lateral = keys.numbers("profile.lateral_slope", prof["lateral_slope"])
+    for k, arr in (("height", height), ("lateral_slope", lateral)):
+        if arr is not None and len(arr) != len(station):
             raise ParameterError(
-                f"{where('profile.station')}: 'profile.station' must be strictly increasing:"
-                f" station {i + 2} ({plain(station[i + 1])} m) does not come after station"
-                f" {i + 1} ({plain(station[i])} m)"
+                f"{keys.where('profile.' + k)}: 'profile.{k}' has {len(arr)} values for"
+                f" {len(station)} stations"
             )
-        height = numbers("profile.height", prof["height"])
-        if "lateral_slope" in prof:
-            lateral = numbers("profile.lateral_slope", prof["lateral_slope"])
-        for k, arr in (("height", height), ("lateral_slope", lateral)):
-            if arr is not None and len(arr) != len(station):
-                raise ParameterError(
-                    f"{where('profile.' + k)}: 'profile.{k}' has {len(arr)} values for"
-                    f" {len(station)} stations"
-                )
-    random = None
-    if "random" in doc:
-        rnd = doc["random"]
-        if not isinstance(rnd, dict):
-            raise ParameterError(f"{where('random')}: 'random' must be a mapping (class, seed,"
-                                 " length, spacing)")
-        check_keys(rnd, _RANDOM_KEYS, "random.")
-        missing = sorted(_RANDOM_KEYS - set(rnd))
-        if missing:
-            raise ParameterError(f"{where('random')}: 'random' needs {', '.join(missing)}")
-        cls = rnd["class"]
-        if cls not in ISO8608_CLASSES:
-            raise ParameterError(f"{where('random.class')}: 'random.class' must be an ISO 8608"
-                                 f" class A..H, got {cls!r}")
-        seed = rnd["seed"]
-        if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
-            raise ParameterError(f"{where('random.seed')}: 'random.seed' must be an integer"
-                                 f" in [0, 2^32), got {seed!r}")
-        length = number("random.length", rnd["length"])
-        spacing = number("random.spacing", rnd["spacing"])
-        for k, v in (("length", length), ("spacing", spacing)):
-            if v <= 0.0:
-                raise ParameterError(f"{where('random.' + k)}: 'random.{k}' must be > 0 m,"
-                                     f" got {plain(v)}")
-        if not 1 <= length / (2.0 * spacing) <= _MAX_HARMONICS:
-            raise ParameterError(
-                f"{where('random.spacing')}: length / (2 spacing) = "
-                f"{plain(length / (2 * spacing))} harmonics; it must lie in [1, {_MAX_HARMONICS}]"
-            )
-        random = {"class": cls, "seed": seed, "length": length, "spacing": spacing}
-    return Road(slope=slope, bank=bank, station=station, height=height,
-                lateral_slope=lateral, random=random, source=doc["source"].strip(),
-                origin=origin)
+    return station, height, lateral
+
+
+def _random(rnd: Any, keys: _RoadKeys) -> dict[str, Any]:
+    """``random``: an ISO 8608 class, a seed, a length and a spacing [m]."""
+    if not isinstance(rnd, dict):
+        raise ParameterError(f"{keys.where('random')}: 'random' must be a mapping (class, seed,"
+                             " length, spacing)")
+    keys.check(rnd, _RANDOM_KEYS, "random.")
+    missing = sorted(_RANDOM_KEYS - set(rnd))
+    if missing:
+        raise ParameterError(f"{keys.where('random')}: 'random' needs {', '.join(missing)}")
+    cls = rnd["class"]
+    if cls not in ISO8608_CLASSES:
+        raise ParameterError(f"{keys.where('random.class')}: 'random.class' must be an ISO 8608"
+                             f" class A..H, got {cls!r}")
+    seed = rnd["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
+        raise ParameterError(f"{keys.where('random.seed')}: 'random.seed' must be an integer"
+                             f" in [0, 2^32), got {seed!r}")
+    length = keys.number("random.length", rnd["length"])
+    spacing = keys.number("random.spacing", rnd["spacing"])
+    for k, v in (("length", length), ("spacing", spacing)):
+        if v <= 0.0:
+            raise ParameterError(f"{keys.where('random.' + k)}: 'random.{k}' must be > 0 m,"
+                                 f" got {plain(v)}")
+    if not 1 <= length / (2.0 * spacing) <= _MAX_HARMONICS:
+        raise ParameterError(
+            f"{keys.where('random.spacing')}: length / (2 spacing) = "
+            f"{plain(length / (2 * spacing))} harmonics; it must lie in [1, {_MAX_HARMONICS}]"
+        )
+    return {"class": cls, "seed": seed, "length": length, "spacing": spacing}

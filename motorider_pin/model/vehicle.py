@@ -29,6 +29,7 @@ from motorider_pin.params.parse import load_parameter_set
 from motorider_pin.params.schema import ParameterError
 from motorider_pin.params.sets import ParameterSet
 from motorider_pin.params.validate import vehicle_parameters
+from motorider_pin.rider.posture import HandClosure
 
 __all__ = ["Closure", "Vehicle", "build_vehicle", "passive_forces", "passive_matrices"]
 
@@ -246,28 +247,75 @@ def build_vehicle(
         On an unknown name or file, a parameter breaking a rule, an unknown rider fidelity,
         or a loop closure that is over-constrained or cannot be closed.
     """
-    # Read, apply options and overrides, then validate once: the validation converts the set
-    # and builds the rider (once), and what it checked is what the description renders.
-    pset = model if isinstance(model, ParameterSet) else load_parameter_set(model, check=False)
     options = {"rider": rider, "hand_closure": hand_closure, "tyre": tyre,
                "tyre_load": tyre_load, "tyre_slip": tyre_slip}
+    pset = _configured(model, overrides, options)
+    # Validated once, the rider built once: what it checked is what the description renders.
+    vp = vehicle_parameters(pset)
+    urdf = render_urdf(vp)
+    road = None if road is None or road.is_flat else road
+    pmodel = _pinocchio_model(urdf, vp, road)
+    q_names = tuple(pmodel.names[1:])
+    q0 = np.zeros(pmodel.nv)
+    idx = {name: i for i, name in enumerate(q_names)}
+    K, C = passive_matrices(pset, vp, q_names)
+    groups = _coordinate_groups(vp, idx)
+    rider_coords, closures = _rider_joints(pset, vp, pmodel, q0, idx, groups)
+    preload = _preload(pmodel, q0, rider_coords, idx)
+    dependent_q = ("z", "pitch", *(c for cl in closures for c in cl.dependent))
+    dependent_v = _dependent_speeds(pset, vp, closures)
+    return Vehicle(
+        parameters=pset,
+        vp=vp,
+        urdf=urdf,
+        model=pmodel,
+        q_names=q_names,
+        contacts=_contacts(vp),
+        dependent_coordinates=dependent_q,
+        cyclic_coordinates=("x", "y", "yaw", "rear_wheel", "front_wheel"),
+        independent_speeds=tuple(c for c in q_names if c not in dependent_v),
+        forward_speed_joint="rear_wheel",
+        forward_speed_scale=1.0 / vp.rear_wheel.radius,
+        inputs=_inputs(pmodel, rider_coords),
+        q0=q0,
+        closures=closures,
+        passive_stiffness=K,
+        passive_damping=C,
+        passive_preload=preload,
+        coordinate_groups=groups,
+        tyre=pset.option("tyre"),
+        road=road,
+    )
+
+
+def _configured(
+    model: str | Path | ParameterSet,
+    overrides: Mapping[str, float] | None,
+    options: Mapping[str, str | None],
+) -> ParameterSet:
+    """The set read (unvalidated), its options (None: the set's) and overrides applied."""
+    pset = model if isinstance(model, ParameterSet) else load_parameter_set(model, check=False)
     if any(o is not None for o in options.values()):
         pset = pset.with_options(**options)
     if overrides:
         pset = pset.with_overrides(overrides, check=False)
-    vp = vehicle_parameters(pset)
-    urdf = render_urdf(vp)
+    return pset
+
+
+def _pinocchio_model(urdf: str, vp: VehicleParameters, road: Road | None) -> pin.Model:
+    """The description as a Pinocchio model, gravity [m/s^2] in the road's frame."""
     pmodel = pin.buildModelFromXML(urdf)
-    road = None if road is None or road.is_flat else road
     down = np.array([0.0, 0.0, -vp.gravity]) if road is None else road.gravity(vp.gravity)
     pmodel.gravity = pin.Motion(down, np.zeros(3))
-    q_names = tuple(pmodel.names[1:])
     if pmodel.nq != pmodel.nv:
         raise RuntimeError("every joint of the description must be 1-DOF (nq == nv)")
-    n = pmodel.nv
-    q0 = np.zeros(n)
+    return pmodel
+
+
+def _contacts(vp: VehicleParameters) -> tuple[WheelContact, WheelContact]:
+    """The wheels' contacts: radius, crown radius [m], and the radial tyre joint if any."""
     tread = ("rear_tyre", "front_tyre") if vp.tyre_radial else (None, None)
-    contacts = (
+    return (
         WheelContact(
             "rear", "rear_wheel", vp.rear_wheel.radius, vp.rear_wheel.crown_radius, tread[0]
         ),
@@ -275,8 +323,10 @@ def build_vehicle(
             "front", "front_wheel", vp.front_wheel.radius, vp.front_wheel.crown_radius, tread[1]
         ),
     )
-    idx = {name: i for i, name in enumerate(q_names)}
-    K, C = passive_matrices(pset, vp, q_names)
+
+
+def _coordinate_groups(vp: VehicleParameters, idx: Mapping[str, int]) -> dict[str, str]:
+    """The mode-naming group of the two-wheeler's coordinates (the rider's are added later)."""
     groups = {"roll": "roll", "steer": "steer"}
     if vp.suspension:
         groups.update(front_suspension="suspension", rear_suspension="suspension")
@@ -285,26 +335,51 @@ def build_vehicle(
     for name, group in COMPLIANCE_GROUPS.items():
         if name in idx:
             groups[name] = group
-    rider_coords: tuple[str, ...] = ()
-    closures: tuple[Closure, ...] = ()
-    if vp.rider is not None:
-        rider_coords = vp.rider.coordinates
-        groups.update(vp.rider.coordinate_groups)
-        closures = _closures(pset, pmodel, q0, vp.rider.closures, idx)
-    # Preload: rider joints carry their gravity load in the design posture.
-    preload = np.zeros(n)
+    return groups
+
+
+def _rider_joints(
+    pset: ParameterSet,
+    vp: VehicleParameters,
+    pmodel: pin.Model,
+    q0: np.ndarray,
+    idx: Mapping[str, int],
+    groups: dict[str, str],
+) -> tuple[tuple[str, ...], tuple[Closure, ...]]:
+    """The rider's coordinates and its hand closures resolved (none without a rider); the
+    coordinates' groups are added to ``groups``."""
+    if vp.rider is None:
+        return (), ()
+    groups.update(vp.rider.coordinate_groups)
+    return vp.rider.coordinates, _closures(pset, pmodel, q0, vp.rider.closures, idx)
+
+
+def _preload(
+    pmodel: pin.Model, q0: np.ndarray, rider_coords: tuple[str, ...], idx: Mapping[str, int]
+) -> np.ndarray:
+    """Preload: rider joints carry their gravity load in the design posture [N m, N]."""
+    preload = np.zeros(pmodel.nv)
     if rider_coords:
         data = pmodel.createData()
         g = pin.computeGeneralizedGravity(pmodel, data, q0)
         preload[[idx[c] for c in rider_coords]] = g[[idx[c] for c in rider_coords]]
+    return preload
 
-    dependent_q = ("z", "pitch", *(c for cl in closures for c in cl.dependent))
-    tyre_model = pset.option("tyre")
-    rolling = ROLLING_DEPENDENT_SPEEDS if tyre_model == "rigid" else TYRE_DEPENDENT_SPEEDS
+
+def _dependent_speeds(
+    pset: ParameterSet, vp: VehicleParameters, closures: tuple[Closure, ...]
+) -> tuple[str, ...]:
+    """The speeds the rolling (or slip) constraints and the closures determine."""
+    rolling = ROLLING_DEPENDENT_SPEEDS if pset.option("tyre") == "rigid" else TYRE_DEPENDENT_SPEEDS
     if pset.option("tyre_slip") == "combined":
         _check_slip(pset, vp)
         rolling = SLIP_DEPENDENT_SPEEDS
-    dependent_v = rolling + tuple(c for cl in closures for c in cl.dependent)
+    return rolling + tuple(c for cl in closures for c in cl.dependent)
+
+
+def _inputs(pmodel: pin.Model, rider_coords: tuple[str, ...]) -> dict[str, str]:
+    """Input names and the coordinate each acts on: roll and steer torques, and a torque (or
+    force, for a prismatic joint) at every rider joint."""
     inputs = {"roll_torque": "roll", "steer_torque": "steer"}
     for c in rider_coords:
         kind = (
@@ -313,28 +388,7 @@ def build_vehicle(
             else "torque"
         )
         inputs[f"{c}_{kind}"] = c
-    return Vehicle(
-        parameters=pset,
-        vp=vp,
-        urdf=urdf,
-        model=pmodel,
-        q_names=q_names,
-        contacts=contacts,
-        dependent_coordinates=dependent_q,
-        cyclic_coordinates=("x", "y", "yaw", "rear_wheel", "front_wheel"),
-        independent_speeds=tuple(c for c in q_names if c not in dependent_v),
-        forward_speed_joint="rear_wheel",
-        forward_speed_scale=1.0 / vp.rear_wheel.radius,
-        inputs=inputs,
-        q0=q0,
-        closures=closures,
-        passive_stiffness=K,
-        passive_damping=C,
-        passive_preload=preload,
-        coordinate_groups=groups,
-        tyre=tyre_model,
-        road=road,
-    )
+    return inputs
 
 
 def _check_slip(pset: ParameterSet, vp: VehicleParameters) -> None:
@@ -433,31 +487,7 @@ def _closures(
         rows.append(J)
         resolved.append((spec, ja, Ma, Mb, axis, perp))
     J = np.vstack(rows)
-    # Greedy choice: each closure's own arm joints first, then trunk joints if it needs more;
-    # a coordinate is taken if it raises the rank of the rows so far.
-    chosen: list[str] = []
-    per_closure: list[tuple[str, ...]] = []
-    offset = 0
-    tol = 1e-9 * max(1.0, np.abs(J).max())
-    for spec, *_ in resolved:
-        nr = 3 if spec.kind == "spherical" else 5
-        block = J[: offset + nr]
-        mine: list[str] = []
-        for c in spec.candidates + _TRUNK:
-            if c not in idx or c in chosen or len(mine) == nr:
-                continue
-            cols = [idx[x] for x in [*chosen, *mine, c]]
-            if np.linalg.matrix_rank(block[:, cols], tol=tol) == len(cols):
-                mine.append(c)
-        if len(mine) < nr:
-            raise ParameterError(
-                f"{pset.where('handlebar.x')}: over-constrained loop closure {spec.name} "
-                f"({spec.kind}): {nr} constraints but only {len(mine)} independent rider "
-                "coordinates can satisfy them"
-            )
-        chosen += mine
-        per_closure.append(tuple(mine))
-        offset += nr
+    chosen, per_closure = _dependent_coordinates(pset, [spec for spec, *_ in resolved], J, idx)
     Jd = J[:, [idx[c] for c in chosen]]
     sv = np.linalg.svd(Jd, compute_uv=False)
     if sv[-1] < 1e-6 * sv[0]:
@@ -481,3 +511,36 @@ def _closures(
             )
         )
     return tuple(out)
+
+
+def _dependent_coordinates(
+    pset: ParameterSet, specs: list[HandClosure], J: np.ndarray, idx: Mapping[str, int]
+) -> tuple[list[str], list[tuple[str, ...]]]:
+    """The rider coordinates the closures' constraint rows ``J`` determine: all of them, and
+    each closure's own."""
+    # Greedy choice: each closure's own arm joints first, then trunk joints if it needs more;
+    # a coordinate is taken if it raises the rank of the rows so far.
+    chosen: list[str] = []
+    per_closure: list[tuple[str, ...]] = []
+    offset = 0
+    tol = 1e-9 * max(1.0, np.abs(J).max())
+    for spec in specs:
+        nr = 3 if spec.kind == "spherical" else 5
+        block = J[: offset + nr]
+        mine: list[str] = []
+        for c in spec.candidates + _TRUNK:
+            if c not in idx or c in chosen or len(mine) == nr:
+                continue
+            cols = [idx[x] for x in [*chosen, *mine, c]]
+            if np.linalg.matrix_rank(block[:, cols], tol=tol) == len(cols):
+                mine.append(c)
+        if len(mine) < nr:
+            raise ParameterError(
+                f"{pset.where('handlebar.x')}: over-constrained loop closure {spec.name} "
+                f"({spec.kind}): {nr} constraints but only {len(mine)} independent rider "
+                "coordinates can satisfy them"
+            )
+        chosen += mine
+        per_closure.append(tuple(mine))
+        offset += nr
+    return chosen, per_closure
