@@ -265,6 +265,28 @@ def read_emg_csv(
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ValueError(f"{name}: cannot read EMG file ({exc.strerror or exc})") from None
+    muscles, data, lines = _read_table(name, text)
+    time = data[:, 0]
+    sample_rate = _sample_rate(name, time, lines, params)
+    unknown = sorted(set(mvc or {}) - set(muscles))
+    if unknown:
+        raise ValueError(f"{name}: MVC given for muscles not in the file: {', '.join(unknown)}")
+    env = envelope(data[:, 1:], sample_rate, params)
+    ref = np.max(env, axis=0)
+    for k, m in enumerate(muscles):
+        if mvc and m in mvc:
+            ref[k] = float(mvc[m])
+    if np.any(~np.isfinite(ref)) or np.any(ref <= 0):
+        k = int(np.flatnonzero(~(ref > 0))[0])
+        raise ValueError(f"{name}: column {k + 2} ('{muscles[k]}'): MVC value {ref[k]:g} must "
+                         "be > 0 (a flat channel has no envelope)")
+    excitation = np.clip(env / ref, 0.0, 1.0)
+    return EMGRecording(time, tuple(muscles), excitation, float(sample_rate), ref, name)
+
+
+def _read_table(name: str, text: str) -> tuple[list[str], np.ndarray, list[int]]:
+    """The muscle names of the header, the samples (time [s], then each muscle's EMG) and
+    each sample's line in the file; blank lines skipped."""
     rows = [(k, row) for k, row in enumerate(csv.reader(text.splitlines()), start=1)
             if any(cell.strip() for cell in row)]
     if not rows:
@@ -296,8 +318,14 @@ def read_emg_csv(
                 raise ValueError(f"{name}:{line}: column {col + 1} ('{header[col]}'): "
                                  f"value '{cell.strip()}' is not finite (NaN or inf)")
             data[i, col] = value
-    lines = [line for line, _ in rows[1:]]
-    time = data[:, 0]
+    return muscles, data, [line for line, _ in rows[1:]]
+
+
+def _sample_rate(
+    name: str, time: np.ndarray, lines: list[int], params: EMGFilterParameters
+) -> float:
+    """The sampling rate [Hz] of strictly increasing, uniform times [s], enough of them for
+    the filters."""
     steps = np.diff(time)
     bad = np.flatnonzero(steps <= 0)
     if bad.size:
@@ -324,17 +352,4 @@ def read_emg_csv(
     if time.size < needed:
         raise ValueError(f"{name}: {time.size} samples, too few for the EMG filters at "
                          f"{sample_rate:g} Hz (need at least {needed})")
-    unknown = sorted(set(mvc or {}) - set(muscles))
-    if unknown:
-        raise ValueError(f"{name}: MVC given for muscles not in the file: {', '.join(unknown)}")
-    env = envelope(data[:, 1:], sample_rate, params)
-    ref = np.max(env, axis=0)
-    for k, m in enumerate(muscles):
-        if mvc and m in mvc:
-            ref[k] = float(mvc[m])
-    if np.any(~np.isfinite(ref)) or np.any(ref <= 0):
-        k = int(np.flatnonzero(~(ref > 0))[0])
-        raise ValueError(f"{name}: column {k + 2} ('{muscles[k]}'): MVC value {ref[k]:g} must "
-                         "be > 0 (a flat channel has no envelope)")
-    excitation = np.clip(env / ref, 0.0, 1.0)
-    return EMGRecording(time, tuple(muscles), excitation, float(sample_rate), ref, name)
+    return sample_rate

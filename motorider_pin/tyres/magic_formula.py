@@ -327,12 +327,11 @@ class MagicFormula:
     def _evaluate(self, alpha: Any, gamma: Any, Fz: Any, kappa: Any, want_x: bool) -> dict:
         """All outputs in the file's convention (alpha, gamma as the file defines them)."""
         op = _ops(alpha, gamma, Fz, kappa)
-        c, L = self._c, self._L
         pure = _is_zero(kappa)
         cos_a = op.cos(alpha)
         alpha = self._slip(op, alpha)
         f = self._fy0(op, alpha, gamma, Fz)
-        g, dfz, Fz0, R0 = f["g"], f["dfz"], self.nominal_load, self.radius
+        g, dfz = f["g"], f["dfz"]
         if pure:
             Gyk, Fy = 1.0, f["Fy0"]
         else:
@@ -347,8 +346,16 @@ class MagicFormula:
             Fx = Gxa * fx["Fx0"]
             out.update(Fx=Fx, Fx0=fx["Fx0"], Gxa=Gxa, Kxk=Kxk, mu_x=fx["mu_x"])
 
-        # Aligning moment: trail and residual moment.
+        out.update(self._mz(op, alpha, gamma, Fz, kappa, cos_a, f, Fy, Fx, Gyk, Kxk))
+        out["Mx"] = self._mx(op, gamma, Fz, Fy)
+        return out
+
+    def _mz_factors(self, op: _Ops, alpha: Any, gamma: Any, Fz: Any, f: dict) -> dict[str, Any]:
+        """The aligning moment's factors: the pneumatic trail's (B, C, D, E, its slip ``at``)
+        and the residual moment's (B, D, its slip ``ar``), file axes."""
+        c, L = self._c, self._L
         self.tir.require(_ALIGNING, "the aligning moment Mz")
+        g, dfz, Fz0, R0 = f["g"], f["dfz"], self.nominal_load, self.radius
         dpi, sgn = self._dpi(), 1.0  # forward rolling: sgn(V_cx) = 1
         g6 = g if self.version == "6.1" else g * L("LGAZ") / L("LGAY")
         SHt = c("QHZ1") + c("QHZ2") * dfz + (c("QHZ3") + c("QHZ4") * dfz) * g6
@@ -402,6 +409,40 @@ class MagicFormula:
             * (1 + (c("QEZ4") + c("QEZ5") * g6) * (2 / math.pi) * op.atan(Bt * Ct * at)),
             1.0,
         )
+        return {
+            "at": at,
+            "ar": ar,
+            "g6": g6,
+            "Bt": Bt,
+            "Ct": Ct,
+            "Dt": Dt,
+            "Et": Et,
+            "Br": Br,
+            "Dr": Dr,
+        }
+
+    def _mz(
+        self,
+        op: _Ops,
+        alpha: Any,
+        gamma: Any,
+        Fz: Any,
+        kappa: Any,
+        cos_a: Any,
+        f: dict,
+        Fy: Any,
+        Fx: Any,
+        Gyk: Any,
+        Kxk: Any,
+    ) -> dict[str, Any]:
+        """Aligning moment [N m]: pneumatic trail [m], residual moment [N m] and the moment of
+        Fx about the contact point's lateral offset, file axes."""
+        c, L = self._c, self._L
+        pure = _is_zero(kappa)
+        dfz, Fz0, R0 = f["dfz"], self.nominal_load, self.radius
+        k = self._mz_factors(op, alpha, gamma, Fz, f)
+        at, ar, g6 = k["at"], k["ar"], k["g6"]
+        Bt, Ct, Dt, Et, Br, Dr = (k[n] for n in ("Bt", "Ct", "Dt", "Et", "Br", "Dr"))
         if pure:
             at_eq, ar_eq = at, ar  # sqrt(x^2) sgn(x) would break AD at alpha = 0
         else:
@@ -425,9 +466,12 @@ class MagicFormula:
         if not pure:
             Fy_p = Gyk * Fy_p
         s = R0 * (c("SSZ1") + c("SSZ2") * Fy / Fz0 + (c("SSZ3") + c("SSZ4") * dfz) * gs) * L("LS")
-        out.update(trail=t, Mzr=Mzr, Mz=-t * Fy_p + Mzr + s * Fx)
+        return {"trail": t, "Mzr": Mzr, "Mz": -t * Fy_p + Mzr + s * Fx}
 
-        # Overturning moment (MF 6.1 full form; MF 5.2 uses QSX1..QSX3).
+    def _mx(self, op: _Ops, gamma: Any, Fz: Any, Fy: Any) -> Any:
+        """Overturning moment [N m] (MF 6.1 full form; MF 5.2 uses QSX1..QSX3), file axes."""
+        c, L = self._c, self._L
+        Fz0, R0, dpi = self.nominal_load, self.radius, self._dpi()
         y = Fy / Fz0
         base = c("QSX1") * L("LVMX") - c("QSX2") * gamma * (1 + c("PPMX1") * dpi) + c("QSX3") * y
         if self.version == "6.1":
@@ -441,8 +485,7 @@ class MagicFormula:
         Mx = R0 * Fz * base * L("LMX") + R0 * L("LMX") * (
             Fy * (c("QSX13") + c("QSX14") * op.abs(gamma)) - Fz * c("QSX12") * gamma * op.abs(gamma)
         )
-        out["Mx"] = Mx
-        return out
+        return Mx
 
     # ------------------------------------------------------------------ public, our axes
     def evaluate(self, alpha: Any, gamma: Any, Fz: Any, kappa: Any = 0.0) -> dict[str, Any]:

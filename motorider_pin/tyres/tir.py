@@ -255,6 +255,37 @@ def read_tir(path: str | Path) -> TirFile:
     except (OSError, UnicodeDecodeError) as exc:
         raise TirError(f"{path}: cannot read tyre property file: {exc}") from None
     raw_lines = text.splitlines()
+    params, strings, lines, sections, tables, units = _parse_lines(path, raw_lines)
+    _to_si(path, params, units)
+    version = _version(path, params, strings, lines, sections, len(raw_lines))
+    return TirFile(
+        path=path,
+        version=version,
+        params=params,
+        strings=strings,
+        lines=lines,
+        sections={s: (ln, tuple(keys)) for s, (ln, keys) in sections.items()},
+        tables=tables,
+        units={k: name for k, (name, _) in units.items()},
+        n_lines=len(raw_lines),
+    )
+
+
+_Sections = dict[str, tuple[int, list[str]]]
+
+
+def _parse_lines(
+    path: Path, raw_lines: list[str]
+) -> tuple[
+    dict[str, float],
+    dict[str, str],
+    dict[str, int],
+    _Sections,
+    dict[str, list[tuple[float, ...]]],
+    dict[str, tuple[str, int]],
+]:
+    """The file's entries as written: numbers and strings by key, each key's line, each
+    section's header line and keys, the tables, and the units (name and line) by key."""
     params: dict[str, float] = {}
     strings: dict[str, str] = {}
     lines: dict[str, int] = {}
@@ -314,10 +345,11 @@ def read_tir(path: str | Path) -> TirFile:
                 "(strings are quoted: 'text')"
             ) from None
 
-    def at(key: str) -> str:
-        return f"{path}:{lines.get(key, len(raw_lines))}"
+    return params, strings, lines, sections, tables, units
 
-    # Units to SI, once.
+
+def _to_si(path: Path, params: dict[str, float], units: Mapping[str, tuple[str, int]]) -> None:
+    """Convert the dimensional entries of ``params`` to SI, in place, by the file's units."""
     factor = {}
     for base in _BASE:
         if base not in units:
@@ -359,7 +391,20 @@ def read_tir(path: str | Path) -> TirFile:
                 continue
             params[key] *= math.prod(factor[b] ** e for b, e in zip(_BASE, dims, strict=True))
 
-    # Version.
+
+def _version(
+    path: Path,
+    params: Mapping[str, float],
+    strings: Mapping[str, str],
+    lines: Mapping[str, int],
+    sections: _Sections,
+    n_lines: int,
+) -> str:
+    """The Magic Formula version ("5.2" or "6.1"): FITTYP, else PROPERTY_FILE_FORMAT."""
+
+    def at(key: str) -> str:
+        return f"{path}:{lines.get(key, n_lines)}"
+
     if "FITTYP" in params:
         fittyp = params["FITTYP"]
         version = _FITTYP.get(int(fittyp)) if fittyp == int(fittyp) else None
@@ -374,18 +419,8 @@ def read_tir(path: str | Path) -> TirFile:
         fmt = strings.get("PROPERTY_FILE_FORMAT")
         why = f"PROPERTY_FILE_FORMAT '{fmt}' names no version" if fmt else "no PROPERTY_FILE_FORMAT"
         raise TirError(
-            f"{path}:{sections.get('MODEL', (len(raw_lines),))[0]}: key FITTYP is missing from "
+            f"{path}:{sections.get('MODEL', (n_lines,))[0]}: key FITTYP is missing from "
             f"[MODEL] and {why} (FITTYP 6, 21, 52 = MF 5.2; 61 = MF 6.1; or "
             f"PROPERTY_FILE_FORMAT {', '.join(_FORMAT)})"
         )
-    return TirFile(
-        path=path,
-        version=version,
-        params=params,
-        strings=strings,
-        lines=lines,
-        sections={s: (ln, tuple(keys)) for s, (ln, keys) in sections.items()},
-        tables=tables,
-        units={k: name for k, (name, _) in units.items()},
-        n_lines=len(raw_lines),
-    )
+    return version
