@@ -206,10 +206,10 @@ def build_rider(
 ) -> RiderModel:
     """Pose the rider and build the chosen fidelity.
 
-    The build is staged: the bodies (every segment posed, :func:`_define_bodies`), then for
-    the biomechanical rider the kinematics (links and joints, :func:`_define_kinematics`),
-    the loads (a passive element per joint, :func:`_define_loads`) and the constraints (the
-    hands' loop closures, :func:`_define_constraints`).
+    The build is staged: the bodies (every segment posed, ``_define_bodies``), then for the
+    biomechanical rider the kinematics (links and joints, ``_define_kinematics``), the loads
+    (a passive element per joint, ``_define_loads``) and the constraints (the hands' loop
+    closures, ``_define_constraints``).
 
     Parameters
     ----------

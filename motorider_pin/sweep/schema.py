@@ -1,7 +1,7 @@
 """The sweep store's layout: its variables (along ``point`` and per chunk) with units and
 descriptions, the empty store as a lazy xarray template and its creation (written beside the
 target, then renamed), its attributes, the SHA-256 digests of array content, where each chunk's
-files are (:class:`_Layout`), and the Zarr reads and writes every part shares. See
+files are (``_Layout``), and the Zarr reads and writes every part shares. See
 :mod:`motorider_pin.sweep`.
 """
 
