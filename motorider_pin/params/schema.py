@@ -341,10 +341,17 @@ class SetValues(Protocol):
     """What conversion and validation read of a :class:`~motorider_pin.params.sets.ParameterSet`
     (named here so that they need not import the set, whose overrides they validate)."""
 
-    name: str
-    convention: str
-    values: Mapping[str, float]
-    tyre_files: Mapping[str, str]
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def convention(self) -> str: ...
+
+    @property
+    def values(self) -> Mapping[str, float]: ...
+
+    @property
+    def tyre_files(self) -> Mapping[str, str]: ...
 
     def option(self, name: str) -> str: ...
 
