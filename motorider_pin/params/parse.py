@@ -147,8 +147,9 @@ def parse_parameter_text(
 ) -> ParameterSet:
     """Parse a YAML or JSON parameter document (see module docstring) and validate it.
 
-    ``check=False`` skips :func:`validate` (the rules on values), for a caller that
-    validates the set it finally builds; names, units and options are always checked.
+    ``check=False`` skips :func:`~motorider_pin.params.validate.validate` (the rules on
+    values), for a caller that validates the set it finally builds; names, units and options
+    are always checked.
     ``base``: the folder relative ``tyre_files`` paths start from (default: the folder
     of ``origin``).
 

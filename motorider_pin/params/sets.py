@@ -34,9 +34,9 @@ class ParameterSet:
     name : str
         Registry name or file stem.
     convention : str
-        Key of :data:`SCHEMAS`.
+        Key of :data:`~motorider_pin.params.schema.SCHEMAS`.
     values : dict[str, float]
-        Parameter values in SI units (see :data:`SCHEMAS` for each unit).
+        Parameter values in SI units (each unit: :data:`~motorider_pin.params.schema.SCHEMAS`).
     source : str
         Provenance: the publication or measurement the values come from.
     origin : str
@@ -55,7 +55,7 @@ class ParameterSet:
     tyre_files: Mapping[str, str] = field(default_factory=dict)
 
     def option(self, name: str) -> str:
-        """A string option (:data:`OPTIONS`), or its default."""
+        """A string option (:data:`~motorider_pin.params.schema.OPTIONS`), or its default."""
         return self.options.get(name, OPTIONS[name][0])
 
     @property

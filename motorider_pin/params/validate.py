@@ -54,7 +54,7 @@ def _check_inertia(I: np.ndarray, what: str, key: str, where: str) -> None:
 
 
 def validate(pset: SetValues) -> VehicleParameters:
-    """Check every rule on a parameter set; raise :class:`ParameterError` on the first breach.
+    """Check every rule on a parameter set; raise ParameterError on the first breach.
 
     Rules: finite values; positive masses, radii and wheelbase; gravity >= 0; crown radius in
     [0, radius); steer axis tilt in (-pi/2, pi/2); positive-definite inertias obeying the
