@@ -63,7 +63,7 @@ _COMMAND_MODULES: tuple[str, ...] = ()
 
 #: ``simulate``: the longest run [s]; at the 10 ms output step that is 60,001 samples.
 MAX_DURATION = 600.0
-#: ``eigen --decel``: the largest |deceleration| [m/s^2] (beyond 2 g no tyre holds).
+#: ``eigen --decel``: the largest ``|deceleration|`` [m/s^2] (beyond 2 g no tyre holds).
 MAX_DECEL = 20.0
 #: ``tune``: most speeds in ``--speeds`` (each costs a linearisation per evaluation) and
 #: most generations.

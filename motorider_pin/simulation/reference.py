@@ -704,7 +704,7 @@ def simulate(
     output_step : float
         Output interval [s]; the constraints are projected at each output time.
     roll_limit : float
-        Capsize event: |roll| beyond it [rad] ends the run.
+        Capsize event: ``|roll|`` beyond it [rad] ends the run.
     rtol, atol : float
         Integrator tolerances.
     emg : motorider_pin.rider.emg.EMGRecording, optional

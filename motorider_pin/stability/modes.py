@@ -158,7 +158,7 @@ class ModalRates:
 LATERAL_GROUPS: tuple[str, ...] = ("roll", "steer", "yaw/lateral", "tyres")
 #: Group of the in-plane motion of the sprung mass (bounce, pitch).
 IN_PLANE_GROUPS: tuple[str, ...] = ("suspension",)
-#: |Re(lambda)| <= NEUTRAL_RTOL * max(1, |lambda|) [1/s] is neutral: neither stable nor
+#: ``|Re(lambda)| <= NEUTRAL_RTOL * max(1, |lambda|)`` [1/s] is neutral: neither stable nor
 #: unstable, never a stability crossing (rounding level of the eigen-solver, with margin).
 NEUTRAL_RTOL = 1e-8
 #: A branch oscillating over at least this fraction of the speed range is oscillatory.

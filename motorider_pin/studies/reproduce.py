@@ -81,9 +81,10 @@ def envelope_growth_rate(t: np.ndarray, x: np.ndarray, start: float,
 
 def pelvis_disturbance_case(rider: str, tyre: str, duration: float, out: Path) -> dict:
     """The paper's pelvis disturbance at :data:`PELVIS_SPEED` on the seed motorcycle with
-    ``rider`` and ``tyre``, with the shipped gains: the run (``out``/run_pelvis_disturbance_
-    <rider>_<tyre>.npz and .png) and its table row: status, peaks, the envelope growth rates
-    of steer and roll after the pulse (:func:`envelope_growth_rate`), the closed loop's
+    ``rider`` and ``tyre``, with the shipped gains: the run
+    (``out/run_pelvis_disturbance_<rider>_<tyre>.npz`` and ``.png``) and its table row:
+    status, peaks, the envelope growth rates of steer and roll after the pulse
+    (:func:`envelope_growth_rate`), the closed loop's
     largest real part at that speed (:func:`~motorider_pin.studies.tune.spectrum`, the
     gains file's ``spectrum``) and whether and why the oscillation grows or decays."""
     vehicle = build_vehicle("seed-motorcycle", rider=rider, tyre=tyre)

@@ -44,24 +44,24 @@ parameter). Dimensions: ``point``, ``speed`` [m/s], ``mode`` (column ``j`` of th
 eigen-sweep: one tracked mode), ``critical`` (``weave``, ``capsize``, ``wobble``),
 ``interval`` and ``bound`` (self-stable speed ranges), ``chunk``.
 
-=====================  ========================  ======================================
-variable               dims                      content [unit]
-=====================  ========================  ======================================
-``eigenvalue_real``    point, speed, mode        Re of the tracked eigenvalues [1/s]
-``eigenvalue_imag``    point, speed, mode        Im of the tracked eigenvalues [1/s]
-``frequency_hz``       point, speed, mode        ``|Im| / 2 pi`` [Hz]
-``damping_ratio``      point, speed, mode        ``-Re / |lambda|`` (NaN at 0) [1]
-``mode_label``         point, mode               label of each mode (``weave``, ...)
-``critical_speed``     point, critical           first stability change [m/s]; NaN if none
-``stable_speed_range`` point, interval, bound    self-stable ranges, NaN-padded [m/s]
-``n_stable_ranges``    point                     number of self-stable ranges (-1: none yet)
-``status``             point                     ``ok``, ``invalid``, ``failed`` (``pending``)
-``reason``             point                     why a point is invalid or failed
-``chunk_record``       chunk                     completion record (JSON, see below)
-``chunk_complete``     chunk                     1 once the chunk and its record are written
-``chunk_seconds``      chunk                     wall time of the chunk on its worker [s]
-``chunk_cpu_seconds``  chunk                     processor time of the chunk [s]
-=====================  ========================  ======================================
+======================  ========================  ======================================
+variable                dims                      content [unit]
+======================  ========================  ======================================
+``eigenvalue_real``     point, speed, mode        Re of the tracked eigenvalues [1/s]
+``eigenvalue_imag``     point, speed, mode        Im of the tracked eigenvalues [1/s]
+``frequency_hz``        point, speed, mode        ``|Im| / 2 pi`` [Hz]
+``damping_ratio``       point, speed, mode        ``-Re / |lambda|`` (NaN at 0) [1]
+``mode_label``          point, mode               label of each mode (``weave``, ...)
+``critical_speed``      point, critical           first stability change [m/s]; NaN if none
+``stable_speed_range``  point, interval, bound    self-stable ranges, NaN-padded [m/s]
+``n_stable_ranges``     point                     number of self-stable ranges (-1: none yet)
+``status``              point                     ``ok``, ``invalid``, ``failed`` (``pending``)
+``reason``              point                     why a point is invalid or failed
+``chunk_record``        chunk                     completion record (JSON, see below)
+``chunk_complete``      chunk                     1 once the chunk and its record are written
+``chunk_seconds``       chunk                     wall time of the chunk on its worker [s]
+``chunk_cpu_seconds``   chunk                     processor time of the chunk [s]
+======================  ========================  ======================================
 
 :func:`open_sweep` adds ``complete`` (point); points of chunks that are not complete read
 as fill values with ``status`` ``pending``, or ``damaged`` (see Integrity).
