@@ -1,5 +1,181 @@
-"""The generators behind ``numbers_at_build``: each a cheap function of the package."""
+"""The generators behind ``numbers_at_build``: each a cheap function of the package.
+
+Each returns the Markdown of one include file, ``docs/_generated/<name>.md``. They run on
+every build (a few seconds of CPU together), so a page never shows a figure the code no
+longer gives. The simulation benchmark takes minutes: its figures come from the JSON that
+``python analysis/bench_simulate.py --jit --json docs/data/bench_simulate.json`` writes.
+"""
 
 from __future__ import annotations
 
-GENERATORS: dict = {}
+import contextlib
+import io
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT / "tests" / "data"
+T = np.diag([1.0, -1.0])  # benchmark steer is positive to the right, ours to the left
+
+
+def _cli(*args: str) -> str:
+    """What ``motorider ARGS`` prints (run in process)."""
+    from motorider_pin.cli.main import main
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        code = main(list(args))
+    if code != 0:
+        raise RuntimeError(f"motorider {' '.join(args)}: exit {code}")
+    return out.getvalue()
+
+
+def _console(args: tuple[str, ...]) -> str:
+    return "```console\n$ motorider " + " ".join(args) + "\n" + _cli(*args).rstrip() + "\n```\n"
+
+
+def quick_start_eigen() -> str:
+    return _console(("eigen", "benchmark", "--speeds", "0:10:101"))
+
+
+def tir_table() -> str:
+    return _console(("tir", "tests/data/MagicFormula61_Parameters.tir", "--loads", "1000",
+                     "2000", "4000"))
+
+
+def _benchmark_rows() -> list[str]:
+    import motorider_pin as mr
+
+    ref = json.loads((DATA / "meijaard2007_benchmark.json").read_text())
+    rd = mr.ReducedDynamics(mr.build_vehicle("benchmark"))
+    cm = rd.canonical()
+    mat = max(float(np.max(np.abs(T @ getattr(cm, k) @ T - np.array(ref[k]))))
+              for k in ("M", "C1", "K0", "K2"))
+    rows = ref["eigenvalues"]
+    sweep = mr.eigen_sweep(rd, np.array([r["v"] for r in rows], dtype=float))
+    worst = 0.0
+    for k, row in enumerate(rows):
+        want = [row["capsize"], row["castor"]]
+        want += [complex(*w) for w in row["weave"]]
+        if len(row["weave"]) == 1:  # a complex pair, published as its upper member
+            want.append(want[-1].conjugate())
+        got = sweep.eigenvalues[k]
+        worst = max(worst, max(float(np.min(np.abs(got - w))) for w in want))
+    crit = mr.eigen_sweep(rd, np.linspace(0.0, 10.0, 101)).critical_speeds
+    c = ref["critical_speeds"]
+    src = "Meijaard et al. (2007), `tests/data/meijaard2007_benchmark.json`"
+    return [
+        f"| {src} | eigenvalues at {len(rows)} speeds, 0-10 m/s [1/s] | 1e-9 | {worst:.1e} |",
+        f"| {src} | weave speed v_w [m/s] | 1e-8 | {abs(crit['weave'] - c['v_w']):.1e} |",
+        f"| {src} | capsize speed v_c [m/s] | 1e-8 | {abs(crit['capsize'] - c['v_c']):.1e} |",
+        f"| {src} | M, C1, K0, K2 (largest entry error) | 1e-10 | {mat:.1e} |",
+    ]
+
+
+def _mfeval_rows() -> list[str]:
+    from motorider_pin.tyres.magic_formula import MagicFormula
+    from motorider_pin.tyres.tir import read_tir
+
+    reference = json.loads((DATA / "mfeval_reference.json").read_text(encoding="utf-8"))
+    rows = []
+    for tyre, version in (("MagicFormula61_Parameters", "MF 6.1"),
+                          ("MagicFormula52_Parameters", "MF 5.2")):
+        tir, points, worst = read_tir(DATA / f"{tyre}.tir"), reference[tyre], {}
+        for p in points:
+            mf = MagicFormula(tir, pressure=p["pressure"], alpha_star=True)
+            o = mf.evaluate(-p["alpha"], -p["gamma"], p["fz"], np.array(p["kappa"]))
+            for key, value in (("Fx", o["Fx"]), ("Fy", o["Fy"]), ("Mx", o["Mx"])):
+                worst[key] = max(worst.get(key, 0.0), abs(float(value) - p[key]))
+        rel = max(worst[k] / max(abs(p[k]) for p in points) for k in worst)
+        rows.append(f"| MFeval.jl, {version} sample tyre, `tests/data/mfeval_reference.json` "
+                    f"| Fx, Fy, Mx at {len(points)} points (of the peak) | 1e-12 | {rel:.1e} |")
+    return rows
+
+
+def _moore_rows() -> list[str]:
+    try:
+        from bicycleparameters.models import MooreRiderLean2012Model
+        from bicycleparameters.parameter_dicts import mooreriderlean2012_browser_jason
+        from bicycleparameters.parameter_sets import MooreRiderLean2012ParameterSet
+    except ImportError:  # the test extra brings it; without it the row says so
+        return ["| Moore (2012), bicycleparameters | leaning-rider eigenvalues | 1e-10 | "
+                "not measured: `pip install bicycleparameters` |"]
+    import motorider_pin as mr
+
+    theirs = MooreRiderLean2012Model(MooreRiderLean2012ParameterSet(
+        mooreriderlean2012_browser_jason))
+    rd = mr.ReducedDynamics(mr.build_vehicle("moore2012-browser-jason"))
+    worst = 0.0
+    for v in (0.5, 2.0, 4.0, 6.0, 9.0):
+        ref, _ = theirs.calc_eigen(v=v, k9=128.0, c9=50.0)
+        ours = np.linalg.eigvals(rd.linearise(v).A)
+        for lam in ref[np.abs(ref) > 1e-9]:
+            worst = max(worst, float(np.min(np.abs(ours - lam))) / max(1.0, abs(lam)))
+    return [f"| Moore (2012), bicycleparameters' `MooreRiderLean2012Model` | eigenvalues, "
+            f"0.5-9 m/s (relative) | 1e-10 | {worst:.1e} |"]
+
+
+def validation_table() -> str:
+    head = ["| reference | quantity | tolerance of the test | measured error |",
+            "| --- | --- | --- | --- |"]
+    return "\n".join(head + _benchmark_rows() + _mfeval_rows() + _moore_rows()) + "\n"
+
+
+def _cpu(f, repeat: int = 3) -> float:
+    """Least CPU time of ``repeat`` calls [s]."""
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.process_time()
+        f()
+        best = min(best, time.process_time() - t0)
+    return best
+
+
+def perf_eigen() -> str:
+    import motorider_pin as mr
+
+    speeds = np.linspace(0.0, 10.0, 1000)
+    build = _cpu(lambda: mr.ReducedDynamics(mr.build_vehicle("benchmark")).canonical())
+    rd = mr.ReducedDynamics(mr.build_vehicle("benchmark"))
+    mr.eigen_sweep(rd, speeds)  # the labelling grid is made once per model
+    sweep = _cpu(lambda: mr.eigen_sweep(rd, speeds))
+    return "\n".join([
+        "| benchmark bicycle, measured by this build (CPU, least of 3) | |",
+        "| --- | --- |",
+        f"| model build, parameters -> URDF -> Pinocchio -> CasADi -> canonical form "
+        f"| {build * 1e3:.0f} ms |",
+        f"| tracked, named sweep of 1000 speeds (crossings, energy shares) "
+        f"| {sweep / 1000 * 1e6:.0f} µs per speed |",
+    ]) + "\n"
+
+
+def perf_simulate() -> str:
+    path = ROOT / "docs" / "data" / "bench_simulate.json"
+    cmd = "python analysis/bench_simulate.py --jit --json docs/data/bench_simulate.json"
+    if not path.is_file():
+        return f"Not measured yet: run `{cmd}`.\n"
+    data = json.loads(path.read_text())
+    rows = ["| rider / tyres | states | rhs operations | real-time factor (C) | build, first "
+            "(gcc ran) | build, cached | CVODES steps | status |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for case, r in data.items():
+        cached = r.get("cached_build_s")
+        rows.append(
+            f"| {case} | {r['states']} | {r['rhs_operations']} | {r['real_time_factor']:.0f}× "
+            f"| {r['build_s']:.1f} s | {'-' if cached is None else f'{cached:.2f} s'} "
+            f"| {r['steps']} | {r['status']} |")
+    return (f"From `docs/data/bench_simulate.json`, written by `{cmd}` (minutes of CPU; "
+            "rerun it to refresh this table):\n\n" + "\n".join(rows) + "\n")
+
+
+GENERATORS = {
+    "quick_start_eigen": quick_start_eigen,
+    "tir_table": tir_table,
+    "validation_table": validation_table,
+    "perf_eigen": perf_eigen,
+    "perf_simulate": perf_simulate,
+}

@@ -37,3 +37,9 @@ for name, key in (("weave", "v_w"), ("capsize", "v_c")):
 # %%
 # Real part [1/s], frequency [Hz] and root locus against speed, by mode name.
 fig = plot_eigen_sweep(sweep, None, title="Benchmark bicycle, 0-10 m/s")
+
+# %%
+# Mode shapes at 5 m/s: each coordinate's amplitude and phase relative to the largest.
+from motorider_pin.viz.plots import plot_mode_shapes  # noqa: E402
+
+fig = plot_mode_shapes(sweep, 5.0, None, title="benchmark bicycle")
