@@ -334,7 +334,7 @@ def test_pennation_model_is_the_stated_difference(cases):
     np.testing.assert_allclose(stated, c["force"], rtol=RTOL, atol=ATOL * F0)
     # and our constant-thickness model is another one away from l_opt: on 0.5-1.5 l_opt (of
     # biorbd's fibre) the fibre lengths differ by up to 0.062 l_opt, the forces by up to
-    # 10 % of F0, 4.3 % isometric at full activation (the README's figures)
+    # 10 % of F0, 4.3 % isometric at full activation (docs/theory/rider_control.md)
     states = _ours(PENNATED, *_inputs(c))
     ours = np.array([st.tendon_force for st in states])
     band = (lb / LOPT >= 0.5 - 1e-9) & (lb / LOPT <= 1.5 + 1e-9)
@@ -351,7 +351,8 @@ def test_degroote_force_combines_its_curves_the_same_way(cases):
     np.testing.assert_allclose(F0 * (a * c["FlCE"] * c["FvCE"] + c["FlPE"]), c["force"],
                                rtol=RTOL, atol=ATOL * F0)
     # De Groote's active curve peaks at l_opt too but is narrower than Thelen's gamma = 0.45
-    # Gaussian: 0.30 against 0.70 at 0.6 l_opt, the largest gap on 0.6-1.4 l_opt (README)
+    # Gaussian: 0.30 against 0.70 at 0.6 l_opt, the largest gap on 0.6-1.4 l_opt
+    # (docs/theory/rider_control.md)
     ln = c["fiber_length"] / LOPT
     assert np.all(np.abs(c["FlCE"][np.isclose(ln, 1.0)] - 1.0) < 1e-3)
     work = (ln >= 0.6 - 1e-9) & (ln <= 1.4 + 1e-9)

@@ -233,15 +233,16 @@ def test_resource_limits_checked_up_front(tmp_path, capsys, no_model, args, patt
     assert _files(tmp_path) == []
 
 
-def test_limits_are_stated_in_help_and_readme():
+def test_limits_are_stated_in_help_and_docs():
     parser = cli.build_parser()
     sub = next(a for a in parser._actions if a.dest == "command").choices
     assert f"N <= {MAX_SPEEDS}" in sub["eigen"].format_help()
     assert "at most 600" in sub["simulate"].format_help()
     tune_help = sub["tune"].format_help()
     assert "N <= 50" in tune_help and "1 to 1000" in tune_help
-    readme = (REPO / "README.md").read_text()
-    assert "100,000 speeds" in readme and "600 s" in readme
+    # The limits moved with the reference text from the README to the tutorial.
+    tutorial = (REPO / "docs" / "tutorial.md").read_text()
+    assert "100,000 speeds" in tutorial and "600 s" in tutorial
 
 
 def test_parse_speeds_limit_is_cheap():
@@ -559,9 +560,16 @@ def test_commands_registered_statically():
 # ------------------------------------------------------------------------------ the README
 
 
-def _quick_start_commands() -> list[list[str]]:
-    readme = (REPO / "README.md").read_text()
-    blocks = re.findall(r"```console\n(.*?)```", readme, flags=re.S)
+def _doc_pages() -> list[Path]:
+    """The README and every hand-written page of the documentation (not its build output)."""
+    docs = REPO / "docs"
+    pages = [p for p in sorted(docs.rglob("*.md"))
+             if not {"_build", "_generated", "gallery"} & set(p.relative_to(docs).parts)]
+    return [REPO / "README.md", *pages]
+
+
+def _quick_start_commands(page: Path) -> list[list[str]]:
+    blocks = re.findall(r"```console\n(.*?)```", page.read_text(), flags=re.S)
     commands = []
     for block in blocks:
         block = re.sub(r"\\\n\s*", " ", block)  # continuation lines
@@ -571,11 +579,14 @@ def _quick_start_commands() -> list[list[str]]:
     return commands
 
 
-def test_readme_examples_use_only_files_that_exist():
-    """Every input file a README command names is shipped or made by an earlier command."""
+@pytest.mark.parametrize("page", _doc_pages(), ids=lambda p: str(p.relative_to(REPO)))
+def test_readme_examples_use_only_files_that_exist(page):
+    """Every input file a command of the README or a docs page names is shipped or made by an
+    earlier command of the same page."""
     made: set[str] = set()
-    commands = _quick_start_commands()
-    assert len(commands) > 10
+    commands = _quick_start_commands(page)
+    if page.name == "README.md":
+        assert len(commands) >= 10  # the tour
     sets = set(available_sets())
     for args in commands:
         command = args[1]
@@ -599,6 +610,10 @@ def test_readme_examples_use_only_files_that_exist():
             assert a in made or (REPO / a).is_file(), f"{' '.join(args)}: {a} does not exist"
 
 
+def test_docs_show_many_commands():
+    assert sum(len(_quick_start_commands(p)) for p in _doc_pages()) > 30
+
+
 def test_readme_states_the_real_number_of_tests():
     """The README's "The tests (N) take about ..." counts what pytest collects."""
     import re
@@ -614,9 +629,15 @@ def test_readme_states_the_real_number_of_tests():
     assert stated is not None and int(stated.group(1)) == collected
 
 
-def test_example_grid_is_the_readme_grid():
+def test_example_grid_is_the_docs_grid():
+    """The grid the sweep how-to shows is examples/trail_tilt.yaml, but for the keys it marks
+    optional."""
     grid = yaml.safe_load((REPO / "examples" / "trail_tilt.yaml").read_text())
     assert grid["model"] == "benchmark" and set(grid["parameters"]) == {"c", "lam"}
+    page = (REPO / "docs" / "howto" / "sweep.md").read_text()
+    block = re.findall(r"```yaml\n(.*?)```", page, flags=re.S)[0]
+    shown = "\n".join(line for line in block.splitlines() if "# optional" not in line)
+    assert yaml.safe_load(shown) == grid
 
 
 def test_sweep_unwritable_store_folder_is_exit_2(tmp_path, capsys):

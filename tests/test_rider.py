@@ -49,7 +49,7 @@ def test_structure_and_dof(seed):
     assert all(cl.kind == "spherical" and len(cl.dependent) == 3 for cl in bio.closures)
     # Every rider joint has a torque (or force) input and a passive element.
     rider = [c for c in bio.q_names if c not in rigid.q_names]
-    assert len(rider) == 26  # Table 1 joints (see README)
+    assert len(rider) == 26  # Table 1 joints (see docs/theory/paper_gaps.md)
     for c in rider:
         assert any(joint == c for joint in bio.inputs.values())
         i = bio.index(c)

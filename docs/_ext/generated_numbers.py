@@ -12,6 +12,7 @@ import contextlib
 import io
 import json
 import math
+import os
 import time
 from pathlib import Path
 
@@ -26,9 +27,13 @@ def _cli(*args: str) -> str:
     """What ``motorider ARGS`` prints (run in process)."""
     from motorider_pin.cli.main import main
 
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        code = main(list(args))
+    out, cwd = io.StringIO(), os.getcwd()
+    os.chdir(ROOT)  # the paths a page shows are relative to the repository root
+    try:
+        with contextlib.redirect_stdout(out):
+            code = main(list(args))
+    finally:
+        os.chdir(cwd)
     if code != 0:
         raise RuntimeError(f"motorider {' '.join(args)}: exit {code}")
     return out.getvalue()
