@@ -177,7 +177,66 @@ def perf_simulate() -> str:
             "rerun it to refresh this table):\n\n" + "\n".join(rows) + "\n")
 
 
+def rider_capacities() -> str:
+    """What each loop's muscle group delivers at rest, full activation of the agonists."""
+    import motorider_pin as mr
+    from motorider_pin.control.loops import active_loops
+    from motorider_pin.studies.tune import loop_capacity
+
+    rows = ["| rider | loop | acts on | capacity at rest |", "| --- | --- | --- | --- |"]
+    for rider in ("upper_body", "biomechanical"):
+        rd = mr.ReducedDynamics(mr.build_vehicle("seed-motorcycle", rider=rider))
+        for loop, coord in active_loops(rd.vehicle.q_names):
+            lo, hi = loop_capacity(rd, loop.name, coord)
+            unit = "N" if loop.name == "leg" else "N m"
+            through = " (steer-equivalent, through the arms)" if rd.vehicle.closures and \
+                loop.name == "steer" else ""
+            rows.append(f"| {rider} | {loop.name} ({loop.equation}) | `{coord}`{through} "
+                        f"| {lo:.1f} to {hi:.1f} {unit} |")
+    return "\n".join(rows) + "\n"
+
+
+def reproduce_seed() -> str:
+    """The tables of ``motorider reproduce-seed --quick`` (about 15 s of CPU), run now."""
+    import tempfile
+
+    from motorider_pin.studies.reproduce import reproduce_seed as run
+
+    with tempfile.TemporaryDirectory(prefix="motorider_docs_") as tmp:
+        run(Path(tmp), quick=True, progress=lambda _: None)
+        data = json.loads((Path(tmp) / "summary.json").read_text())
+    rows = ["| manoeuvre | rider | speed [m/s] | peak steer torque [N m] | max roll [deg] "
+            "| max steer [deg] | status |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for r in data["maneuvers"]:
+        rows.append(f"| {r['maneuver']} | {r['rider']} | {r['speed']:g} "
+                    f"| {r['peak steer torque [N m]']:.1f} | {r['max roll [deg]']:.1f} "
+                    f"| {r['max steer [deg]']:.2f} | {r['status']} |")
+    for name, r in data["paper"].items():
+        cells = [r.get(k) for k in ("peak steer torque [N m]", "max roll [deg]",
+                                    "max steer [deg]")]
+        rows.append(f"| {name} | | | " + " | ".join("–" if c is None else f"{c:g}"
+                                                     for c in cells) + " | |")
+    keys = ("rider", "tyre", "max roll [deg]", "max steer [deg]", "steer growth rate [1/s]",
+            "roll growth rate [1/s]", "steer oscillation [Hz]",
+            "closed-loop max Re at 60 m/s [1/s]", "oscillation")
+    drows = ["| " + " | ".join(keys) + " |", "|" + " --- |" * len(keys)]
+    for r in data["pelvis_disturbance"]:
+        drows.append("| " + " | ".join(_cell(r.get(k)) for k in keys) + " |")
+    return ("From `motorider reproduce-seed --quick`, run when this page was built (the full "
+            "run adds the biomechanical rider's disturbance and Magic Formula tyres):\n\n"
+            + "\n".join(rows) + "\n\nThe pelvis disturbance at 60 m/s:\n\n"
+            + "\n".join(drows) + "\n")
+
+
+def _cell(value) -> str:
+    if isinstance(value, float):
+        return "–" if not math.isfinite(value) else f"{value:.3g}"
+    return "–" if value in (None, "") else str(value)
+
+
 GENERATORS = {
+    "rider_capacities": rider_capacities,
+    "reproduce_seed": reproduce_seed,
     "quick_start_eigen": quick_start_eigen,
     "tir_table": tir_table,
     "validation_table": validation_table,
