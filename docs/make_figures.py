@@ -19,7 +19,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-
 MAX_BYTES = 150_000
 WINDOW = (1000, 640)
 
