@@ -27,8 +27,9 @@ extensions = [
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "_generated/*.md", "gallery/*.ipynb", "gallery/*.py",
-                    "gallery/*.md5", "gallery/*.zip", "gallery/*.json"]
+# Include files (written by numbers_at_build) and sphinx-gallery's by-products are not pages.
+exclude_patterns = ["_build", "_generated/*.md", "_generated/*.rst", "gallery/*.ipynb",
+                    "gallery/*.py", "gallery/*.md5", "gallery/*.zip", "gallery/*.json"]
 templates_path = ["_templates"]
 
 myst_enable_extensions = ["dollarmath", "colon_fence"]

@@ -234,7 +234,21 @@ def _cell(value) -> str:
     return "–" if value in (None, "") else str(value)
 
 
+def facade() -> str:
+    """An autosummary of ``motorider_pin.__all__``, each name where its stage defines it (so
+    that a module moved to another stage moves here by itself)."""
+    import motorider_pin as mr
+
+    names = []
+    for name in mr.__all__:
+        module = getattr(getattr(mr, name), "__module__", None)
+        if module and module.startswith("motorider_pin."):
+            names.append(f"   {module}.{name}")
+    return ".. autosummary::\n\n" + "\n".join(names) + "\n"
+
+
 GENERATORS = {
+    "facade.rst": facade,
     "rider_capacities": rider_capacities,
     "reproduce_seed": reproduce_seed,
     "quick_start_eigen": quick_start_eigen,

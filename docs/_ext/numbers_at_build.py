@@ -1,7 +1,8 @@
 """Write the numbers the pages quote, at build time, from cheap functions of the package.
 
 Each generator returns Markdown; ``builder-inited`` writes it to ``docs/_generated/NAME.md``
-and a page includes it (``{include} _generated/NAME.md``). Nothing a page quotes is typed
+and a page includes it (``{include} _generated/NAME.md``; a name with a suffix,
+``facade.rst``, is written as it is named). Nothing a page quotes is typed
 by hand: a number that takes minutes to compute comes from a JSON that a named script
 writes, read here.
 """
@@ -24,7 +25,7 @@ def _write_all(app) -> None:
     OUT.mkdir(exist_ok=True)
     for name, make in generated_numbers.GENERATORS.items():
         text = make()
-        path = OUT / f"{name}.md"
+        path = OUT / (name if "." in name else f"{name}.md")
         # Rewritten only when changed, so that an unchanged page is not read again.
         if not path.is_file() or path.read_text() != text:
             path.write_text(text)

@@ -19,13 +19,12 @@ import numpy as np
 
 import motorider_pin as mr
 from motorider_pin.control.gains import default_gains_path
-from motorider_pin.simulation.reference import MANEUVERS
 from motorider_pin.viz.plots import plot_run
 
 vehicle = mr.build_vehicle("seed-motorcycle", rider="biomechanical")
 gains = mr.ControlGains.from_file(default_gains_path(vehicle))
 rd = mr.ReducedDynamics(vehicle)
-run = mr.simulate(rd, MANEUVERS["lane_change"](target=math.radians(10.0)), 20.0, 5.0,
+run = mr.simulate(rd, mr.MANEUVERS["lane_change"](target=math.radians(10.0)), 20.0, 5.0,
                   gains=gains.at(20.0), jit="off")
 
 roll = np.degrees(run.q[:, run.q_names.index("roll")])

@@ -16,13 +16,12 @@ import numpy as np
 
 import motorider_pin as mr
 from motorider_pin.control.gains import default_gains_path
-from motorider_pin.simulation.reference import MANEUVERS
 from motorider_pin.viz.plots import plot_run
 
 vehicle = mr.build_vehicle("seed-motorcycle", rider="rigid")
 gains = mr.ControlGains.from_file(default_gains_path(vehicle))
 rd = mr.ReducedDynamics(vehicle)
-maneuver = MANEUVERS["corner"](target=math.radians(20.0))
+maneuver = mr.MANEUVERS["corner"](target=math.radians(20.0))
 run = mr.simulate(rd, maneuver, 20.0, 2.0, gains=gains.at(20.0), jit="off")
 
 roll = run.q[:, run.q_names.index("roll")]
