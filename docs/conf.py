@@ -37,7 +37,11 @@ myst_heading_anchors = 3
 
 html_theme = "pydata_sphinx_theme"
 html_title = "motorider_pin"
-html_theme_options = {"navigation_depth": 2, "show_toc_level": 2}
+html_theme_options = {
+    "navigation_depth": 2,
+    "show_toc_level": 2,
+    "header_links_before_dropdown": 4,
+}
 
 # API reference: one recursive autosummary per stage package, so that a module added to
 # a package appears without editing these pages.
