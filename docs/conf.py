@@ -32,7 +32,7 @@ exclude_patterns = ["_build", "_generated/*.md", "_generated/*.rst", "gallery/*.
                     "gallery/*.py", "gallery/*.md5", "gallery/*.zip", "gallery/*.json"]
 templates_path = ["_templates"]
 
-myst_enable_extensions = ["dollarmath", "colon_fence"]
+myst_enable_extensions = ["dollarmath", "colon_fence", "substitution"]
 myst_heading_anchors = 3
 
 html_theme = "pydata_sphinx_theme"

@@ -247,6 +247,42 @@ def facade() -> str:
     return ".. autosummary::\n\n" + "\n".join(names) + "\n"
 
 
+def substitutions() -> dict[str, str]:
+    """Inline numbers, ``{{ name }}`` on a page."""
+    from motorider_pin.simulation.closed_loop import JIT_PAYS_OFF
+    from motorider_pin.studies.tune import activation_lags
+
+    fast, slow = activation_lags()
+    return {
+        "lag_fast_ms": f"{fast * 1e3:.1f} ms",
+        "lag_slow_ms": f"{slow * 1e3:.1f} ms",
+        "jit_pays_off": f"{JIT_PAYS_OFF:.1e}",
+        **_arm_geometry(),
+    }
+
+
+def _arm_geometry() -> dict[str, str]:
+    """The biomechanical rider's arms at the design posture (``control.arms``)."""
+    import motorider_pin as mr
+    from motorider_pin.control.arms import arm_steering, equilibrium_configuration
+
+    rd = mr.ReducedDynamics(mr.build_vehicle("seed-motorcycle", rider="biomechanical"))
+    arms = arm_steering(rd)
+    s = arms.joint_gains(equilibrium_configuration(rd, 1.0))
+    left = arms.sides.index("left")
+
+    def vec(side: str) -> str:
+        return "(" + ", ".join(f"{x:+.3f}" for x in arms.elevation_axis(side)) + ")"
+
+    return {
+        "arm_axis_right": vec("right"),
+        "arm_axis_left": vec("left"),
+        "arm_elevation_deg": f"{math.degrees(arms.shoulder_elevation('right')):.1f}°",
+        "arm_elbow_deg": f"{math.degrees(arms.elbow_flexion('right')):.1f}°",
+        "arm_steer_map_left": f"{s[2 * left]:.3f} and {s[2 * left + 1]:.3f}",
+    }
+
+
 GENERATORS = {
     "facade.rst": facade,
     "rider_capacities": rider_capacities,

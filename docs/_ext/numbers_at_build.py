@@ -15,8 +15,17 @@ OUT = Path(__file__).resolve().parents[1] / "_generated"
 
 
 def setup(app):
+    app.connect("config-inited", _substitutions)
     app.connect("builder-inited", _write_all)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
+
+
+def _substitutions(app, config) -> None:
+    """Numbers quoted inside a sentence: MyST substitutions (``{{ name }}`` on a page)."""
+    import generated_numbers
+
+    config.myst_substitutions = {**config.myst_substitutions,
+                                 **generated_numbers.substitutions()}
 
 
 def _write_all(app) -> None:
