@@ -23,6 +23,7 @@ from pathlib import Path
 
 import matplotlib.image as mpimg
 import matplotlib.pyplot as plt
+import numpy as np
 
 import motorider_pin as mr
 
@@ -32,6 +33,19 @@ import sport_checks  # noqa: E402
 import sport_modes  # noqa: E402
 
 sport_modes.main(["--rider", "rigid", "--speeds", "20:80:5", "--every", "1"])
+
+# %%
+# Every oscillatory mode by the package's names (in-plane modes included: the wheels' hop
+# on their radial tyre springs), frequency [Hz] and damping ratio [1].
+rd = mr.ReducedDynamics(mr.build_vehicle("sharp-limebeer2001", rider="rigid", tyre="linear"))
+speeds = np.array([20.0, 50.0, 80.0])  # [m/s]
+sweep = mr.eigen_sweep(rd, speeds)
+print("mode            " + "".join(f"{v:>18.0f} m/s" for v in speeds))
+for j, label in enumerate(sweep.labels):
+    lam = sweep.eigenvalues[:, j]
+    if np.all(lam.imag >= 0) and np.any(lam.imag > 0):  # one member of each pair
+        cells = (f"{abs(z.imag) / (2 * np.pi):11.2f} Hz {-z.real / abs(z):6.3f}" for z in lam)
+        print(f"{label:16s}" + "".join(cells))
 
 # %%
 # Steady turns, trail and damper (the figure the script writes, shown here).
