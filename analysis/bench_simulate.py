@@ -53,10 +53,11 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from motorider_pin import ReducedDynamics, build_vehicle
-from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.io import write_json
 from motorider_pin.simulation.closed_loop import BLOCK, CACHE_ENV, build_closed_loop, run
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 
 RIDERS = ("rigid", "upper_body", "biomechanical")
 TYRES = ("rigid", "linear")

@@ -36,12 +36,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.control.loops import LOOPS as LOOP_TABLE
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import ControlGains
 from motorider_pin.studies.tune import point_rolls, setpoint_weights, step_cost, tune_schedule
 
 LOOPS = {"rigid": ("steer",), "upper_body": ("steer", "lean"),

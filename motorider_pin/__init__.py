@@ -13,6 +13,7 @@ Typical use::
 
 __version__ = "0.1.0"
 
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.dynamics.reduced import CanonicalMatrices, LinearModel, ReducedDynamics
 from motorider_pin.model.vehicle import Vehicle, build_vehicle
 from motorider_pin.params.sets import (
@@ -21,7 +22,9 @@ from motorider_pin.params.sets import (
     available_sets,
     load_parameter_set,
 )
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, SimulationResult, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
+from motorider_pin.simulation.result import SimulationResult
 from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
 from motorider_pin.stability.turning import steady_turn, turn_eigenvalues
 

@@ -9,10 +9,12 @@ import numpy as np
 import pytest
 
 from motorider_pin.control.arms import ArmSteering, arm_element
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
 from motorider_pin.rider.groups import BIARTICULAR, arm_group, elbow_group
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 
 pytestmark = pytest.mark.slow
 

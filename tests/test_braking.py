@@ -14,11 +14,12 @@ import pytest
 from scipy.integrate import simpson
 
 from motorider_pin.cli.main import main
-from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.contact import contact_offset
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 
 
 @pytest.fixture(scope="module")

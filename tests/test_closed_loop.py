@@ -13,10 +13,12 @@ import pytest
 
 import motorider_pin.simulation.closed_loop as closed_loop
 from motorider_pin.cli.main import default_gains_path, main
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.dynamics.kkt import mechanical_energy
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, Maneuver, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS, Maneuver
+from motorider_pin.simulation.reference import simulate
 
 pytestmark = pytest.mark.slow
 # The module itself (the package exports a function of the same name).

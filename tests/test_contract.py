@@ -21,6 +21,7 @@ from conftest import REPO
 import motorider_pin.cli.main as cli
 from motorider_pin import sweep
 from motorider_pin.cli.args import JSON, Output, check_output_folder, check_outputs
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, did_you_mean, parse_speeds, plain
 from motorider_pin.params.sets import (
@@ -29,7 +30,6 @@ from motorider_pin.params.sets import (
     load_parameter_set,
     parse_parameter_text,
 )
-from motorider_pin.simulation.reference import ControlGains
 from motorider_pin.studies.tune import TuneResult
 from motorider_pin.sweep import store as sweep_store
 

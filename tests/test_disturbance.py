@@ -17,10 +17,11 @@ from scipy.integrate import quad
 
 import motorider_pin.simulation.closed_loop as closed_loop
 from motorider_pin.cli.main import main
-from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, pelvis_disturbance, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS, pelvis_disturbance
+from motorider_pin.simulation.reference import simulate
 from motorider_pin.simulation.seat import SEAT_BODY, seat_pair_map, seat_pair_point
 
 RIDERS = ("rigid", "upper_body", "biomechanical")

@@ -18,7 +18,8 @@ from motorider_pin.model.contact import surface_contact
 from motorider_pin.model.road import ISO8608_CLASSES, Road, load_road, parse_road_text
 from motorider_pin.model.vehicle import build_vehicle
 from motorider_pin.params.sets import ParameterError
-from motorider_pin.simulation.reference import MANEUVERS, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 from motorider_pin.simulation.result import SimulationResult
 from motorider_pin.stability.turning import steady_turn
 
@@ -395,8 +396,7 @@ def test_straight_run_up_a_slope_holds_the_predicted_drive_torque():
     the speed from the first sample on."""
     veh = build_vehicle("seed-motorcycle", rider="rigid", road=load_road(ROADS / "slope5.yaml"))
     rd = ReducedDynamics(veh)
-    from motorider_pin.control.gains import default_gains_path
-    from motorider_pin.simulation.reference import ControlGains
+    from motorider_pin.control.gains import ControlGains, default_gains_path
 
     gains = ControlGains.from_file(default_gains_path(veh)).at(10.0)
     run = simulate(rd, MANEUVERS["straight"](), 10.0, 3.0, gains=gains)

@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from motorider_pin.cli.main import main
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, Maneuver, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS, Maneuver
+from motorider_pin.simulation.reference import simulate
 from motorider_pin.studies.tune import closed_loop, tune
 
 pytestmark = pytest.mark.slow
@@ -249,7 +251,7 @@ def _windows(rule, t, steer_rate, roll_error=None, steady=None):
 def test_divergence_rule_on_analytic_signals():
     """Growing oscillations and drifting errors are caught; decaying, steady and slow
     (period 8 s) oscillations, and growth while the reference moves, are not."""
-    from motorider_pin.simulation.reference import DivergenceRule
+    from motorider_pin.simulation.maneuvers import DivergenceRule
 
     rule = DivergenceRule()
     t = np.arange(0.0, 10.0 + 1e-9, 0.01)

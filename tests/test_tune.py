@@ -13,10 +13,11 @@ import yaml
 from scipy.linalg import expm
 
 from motorider_pin.cli.main import main
-from motorider_pin.control.gains import default_gains_path, shipped_gains_dir
+from motorider_pin.control.gains import ControlGains, default_gains_path, shipped_gains_dir
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 from motorider_pin.studies.tune import (
     activation_lags,
     closed_loop,

@@ -18,11 +18,12 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.control.longitudinal import SpeedController
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
 from motorider_pin.simulation.closed_loop import build_closed_loop
-from motorider_pin.simulation.reference import ControlGains, corner
+from motorider_pin.simulation.maneuvers import corner
 from motorider_pin.stability.turning import linearise_turn, steady_turn
 from motorider_pin.studies.tune import closed_loop
 

@@ -468,7 +468,8 @@ def test_braking_run_tends_to_rolling_at_first_order(tmp_path):
     the slip model's roll history approaches the rolling model's, tenfold per decade of
     longitudinal stiffness. (With the magic formula the friction ellipse takes lateral grip
     away under braking, which rolling does not model: no such limit.)"""
-    from motorider_pin.simulation.reference import Maneuver, simulate
+    from motorider_pin.simulation.maneuvers import Maneuver
+    from motorider_pin.simulation.reference import simulate
 
     brake = Maneuver(
         "brake",

@@ -39,7 +39,7 @@ from motorider_pin.cli.args import (
     road_argument,
     road_from_args,
 )
-from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, parse_sets, parse_speeds, plain
@@ -47,7 +47,8 @@ from motorider_pin.io import atomic_write, write_json
 from motorider_pin.params.sets import ParameterError, available_sets
 from motorider_pin.rider.emg import read_emg_csv
 from motorider_pin.simulation.closed_loop import compiler_available
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 from motorider_pin.stability.eigen_sweep import eigen_sweep
 from motorider_pin.stability.quasi_steady import quasi_steady
 from motorider_pin.studies.tune import LOOP_BOUNDS, tune, tune_schedule

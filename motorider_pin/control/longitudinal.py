@@ -90,7 +90,7 @@ class SpeedController:
     @classmethod
     def of(cls, rd, gains) -> SpeedController:
         """The controller of the reduced dynamics ``rd`` with ``gains``
-        (:class:`~motorider_pin.simulation.reference.ControlGains`)."""
+        (:class:`~motorider_pin.control.gains.ControlGains`)."""
         vp = rd.vehicle.vp
         return cls(gains.speed_kp, gains.speed_ki, gains.speed_brake_front_share,
                    gains.speed_drive_torque_max, gains.speed_brake_torque_max, effective_mass(rd),

@@ -41,7 +41,7 @@ without a restart and restarts from the projected state at its end (``block=1`` 
 at every output time as the Python path does; a BDF restart costs ~15 steps, which
 dominated that path). Events are the Python path's: capsize, contact loss, integrator
 failure and, for controlled runs, the
-:class:`~motorider_pin.simulation.reference.DivergenceRule` checked on the recorded steer rate and
+:class:`~motorider_pin.simulation.maneuvers.DivergenceRule` checked on the recorded steer rate and
 roll error at the same output times, with the same ``status``, ``outcome`` and
 ``end_time``.
 
@@ -75,6 +75,7 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.groups import MuscleGroup, muscle_group
 from motorider_pin.rider.muscles import ActivationDynamics, Thelen2003Curves
 from motorider_pin.rider.paths import MultiJointPath
+from motorider_pin.simulation.maneuvers import NotTraceableError
 from motorider_pin.simulation.seat import seat_pair_map
 from motorider_pin.tyres.laws import law_load, solve_dynamic_loads
 
@@ -88,32 +89,10 @@ __all__ = [
     "plant_sx",
 ]
 
-def is_symbolic(x) -> bool:
-    """Whether ``x`` is a CasADi symbolic expression (a traced time, say)."""
-    return isinstance(x, ca.SX | ca.MX)
-
-
-class NotTraceableError(TypeError):
-    """A manoeuvre's time functions do not accept a symbolic time."""
-
-
 class NotCompilableError(NotTraceableError):
     """The model has a massless coordinate (e.g. a radial tyre spring's travel, which the
     contact constraint alone decides): its mass matrix is singular, so the compiled plant's
     ``M = L^T D L`` reduction does not apply and the Python loop (QR on ``S^T M S``) runs."""
-
-
-def symbolic_smooth_step(t, t0: float, t1: float):
-    """The cosine ramp of ``simulate._smooth_step`` for a symbolic time: value and rate."""
-    s = ca.fmin(ca.fmax((t - t0) / (t1 - t0), 0.0), 1.0)
-    inside = ca.logic_and(t > t0, t < t1)
-    rate = _if(inside, 0.5 * math.pi * ca.sin(math.pi * s) / (t1 - t0), 0.0)
-    return _if(t <= t0, 0.0, _if(t >= t1, 1.0, 0.5 - 0.5 * ca.cos(math.pi * s))), rate
-
-
-def symbolic_window(t, t0: float, t1: float):
-    """1 for ``t0 <= t <= t1``, else 0, for a symbolic time."""
-    return _if(ca.logic_and(t >= t0, t <= t1), 1.0, 0.0)
 
 
 # ---------------------------------------------------------------------------- the plant
@@ -731,7 +710,7 @@ class ClosedLoop:
         ``"direct"`` (dense exact Jacobian) or ``"gmres"`` (exact Jacobian-vector products).
     parameter_names : tuple of str
         Rows of ``p``: ``speed`` [m/s], the gains (``ControlGains.gain_names``, SI), the
-        manoeuvre's parameters (:attr:`~motorider_pin.simulation.reference.Maneuver.parameters`,
+        manoeuvre's parameters (:attr:`~motorider_pin.simulation.maneuvers.Maneuver.parameters`,
         SI).
     p : ndarray
         The case's values of the parameters.
@@ -975,7 +954,7 @@ def build_closed_loop(rd: ReducedDynamics, maneuver, speed: float, gains, neural
     """Build the closed loop's CasADi graph.
 
     The set speed, the gains (at that speed) and the manoeuvre's numeric parameters
-    (:attr:`~motorider_pin.simulation.reference.Maneuver.parameters`) are inputs ``p`` of the graph
+    (:attr:`~motorider_pin.simulation.maneuvers.Maneuver.parameters`) are inputs ``p`` of the graph
     (:attr:`ClosedLoop.parameter_names`), not constants: the functions, their compiled C and
     the integrators serve every gains file, speed and parameter value of the model, rider,
     manoeuvre kind and ``neural`` (:meth:`ClosedLoop.for_case`). The graph is built once
@@ -986,13 +965,13 @@ def build_closed_loop(rd: ReducedDynamics, maneuver, speed: float, gains, neural
     Parameters
     ----------
     rd : ReducedDynamics
-    maneuver : motorider_pin.simulation.reference.Maneuver
+    maneuver : motorider_pin.simulation.maneuvers.Maneuver
         Its ``roll_reference`` and ``disturbance`` are called with a symbolic time (and
-        symbolic parameters, :meth:`~motorider_pin.simulation.reference.Maneuver.traced`); a
+        symbolic parameters, :meth:`~motorider_pin.simulation.maneuvers.Maneuver.traced`); a
         manoeuvre whose functions cannot take one raises ``TypeError``.
     speed : float
         Forward speed [m/s] held by the throttle.
-    gains : motorider_pin.simulation.reference.ControlGains
+    gains : motorider_pin.control.gains.ControlGains
         A schedule in speed is evaluated at ``speed`` (``ControlGains.at``), as ``simulate``
         does.
     neural : bool
@@ -1118,7 +1097,7 @@ def run(rd: ReducedDynamics, maneuver, speed: float, duration: float, gains, neu
     """:func:`motorider_pin.simulation.reference.simulate` on the compiled closed loop.
 
     Same arguments, output and events (capsize, contact loss, failures, and with
-    ``divergence``, a :class:`~motorider_pin.simulation.reference.DivergenceRule`, a diverging
+    ``divergence``, a :class:`~motorider_pin.simulation.maneuvers.DivergenceRule`, a diverging
     controlled run, checked at the same output times on the same signals) as the Python
     path, with its ``status``, ``outcome`` and ``end_time``; ``jit`` is
     :func:`build_closed_loop`'s; ``loop`` reuses a built :class:`ClosedLoop` (of this case:

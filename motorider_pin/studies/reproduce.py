@@ -21,12 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from motorider_pin.control.gains import default_gains_path
+from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.control.loops import active_loops
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.io import atomic_write, write_json
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 from motorider_pin.simulation.seat import seat_pair_map
 from motorider_pin.stability.eigen_sweep import eigen_sweep
 from motorider_pin.studies.tune import activation_lags, closed_loop, spectrum

@@ -37,7 +37,7 @@ over a step ``target`` in the roll reference (exact discretisation, slow lag), p
 :func:`tune` finds one set of gains for several operating points (the mean cost);
 :func:`tune_schedule` finds one per scheduled speed, independently (small problems,
 warm-started), and returns a gain schedule
-(:class:`~motorider_pin.simulation.reference.ControlGains`,
+(:class:`~motorider_pin.control.gains.ControlGains`,
 interpolated linearly in speed) with its closed-loop spectrum.
 """
 
@@ -56,10 +56,12 @@ from scipy.stats import qmc
 from tqdm import tqdm
 
 from motorider_pin.control.arms import arm_steering, equilibrium_configuration, steer_direction
+from motorider_pin.control.gains import ControlGains
 from motorider_pin.control.loops import LOOPS, active_loops
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.muscles import ActivationDynamics
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+from motorider_pin.simulation.maneuvers import MANEUVERS
+from motorider_pin.simulation.reference import simulate
 
 __all__ = [
     "LOOP_BOUNDS",
