@@ -21,7 +21,7 @@ from motorider_pin.cli.main import main
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.contact import contact_offset
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.closed_loop import plant_sx
+from motorider_pin.simulation.closed_loop import schur_plant as plant_sx
 from motorider_pin.stability.turning import linearise_turn, steady_turn
 from motorider_pin.tyres.laws import solve_dynamic_loads
 

@@ -64,7 +64,7 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.groups import _ELBOW_CENTER, _SHOULDER_AXIS, arm_group
 
 __all__ = ["ArmSteering", "arm_element", "arm_steering", "equilibrium_configuration",
-           "steer_direction"]
+           "steer_actuators", "steer_direction"]
 
 
 @dataclass(eq=False)
@@ -108,6 +108,7 @@ class ArmSteering:
         q = ca.MX.sym("q", n)
         e_steer = np.zeros(nu)
         e_steer[veh.independent_speeds.index("steer")] = 1.0
+        self._e_steer = e_steer
         col = self.rd.velocity(q, ca.DM(e_steer))
         self._f_gain = ca.Function("steer_joint_gain", [q], [ca.mtimes(ca.DM(C), col)])
         # Constraint rows of the closures follow the wheel rows (reaction order).
@@ -179,18 +180,30 @@ class ArmSteering:
         return float(np.arctan2(n @ np.cross(ph, pu), ph @ pu))
 
     # --- the steer map and the muscles ----------------------------------------------------
-    def joint_gains(self, q: np.ndarray) -> np.ndarray:
+    def joint_gains(self, q):
         """``s_j = dx_j / d delta`` [rad/rad] at ``q`` (trunk, swivel fixed): per side the
-        elbow and the shoulder elevation, shape (2 sides,)."""
+        elbow and the shoulder elevation, shape (2 sides,): ``C`` times the steer column of
+        ``S(q)``. NumPy in, NumPy out; a CasADi ``q`` gives the same map traced
+        (:meth:`ReducedDynamics.traced_speeds`, shape (2 sides, 1))."""
+        if isinstance(q, ca.SX | ca.MX):
+            column = self.rd.traced_speeds(q, ca.SX(ca.DM(self._e_steer)))[0]
+            return ca.mtimes(ca.DM(self.C), column)
         return np.asarray(self._f_gain(q)).ravel()
 
     def command(self, mode: str = "muscle") -> NeuralCommand:
         """The neural command of the twelve arm muscles (one channel)."""
         return NeuralCommand(self.group, mode=mode)
 
-    def joint_state(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The joint coordinates ``x = C (q - q0)`` [rad] and their rates [rad/s]."""
-        return self.C @ (np.asarray(q) - self.rd.vehicle.q0), self.C @ np.asarray(v)
+    def joint_state(self, q, v):
+        """The joint coordinates ``x = C (q - q0)`` [rad] and their rates [rad/s]; NumPy
+        arrays or CasADi expressions (then columns)."""
+        return self.C @ (q - self.rd.vehicle.q0), self.C @ v
+
+    def joint_forces(self, joint_torques):
+        """The generalised forces [N m] of the torques ``tau_x`` [N m] on the joints ``x``
+        (elbows, shoulder elevations): ``C^T tau_x``, shape (nv,) (NumPy, or a CasADi
+        column)."""
+        return self.C.T @ joint_torques
 
     def moment_arms(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """At ``q``: ``r_ij`` on the joints ``x`` [m/rad], shape (12, 2 sides), and the
@@ -250,12 +263,16 @@ class ArmSteering:
                                                        for j in range(k)) / k
         return out
 
-    def handlebar_torque(self, q: np.ndarray, lam: np.ndarray) -> float:
+    def handlebar_torque(self, q, lam):
         """Moment about the steer axis of the hands' forces on the handlebar [N m], from the
-        constraint reactions ``lam`` (:attr:`ReducedDynamics.reactions`) at ``q``."""
-        A = np.asarray(self.rd.f_constraint(q, np.zeros(self.rd.vehicle.nv))[0])
+        constraint reactions ``lam`` (:attr:`ReducedDynamics.reactions`) at ``q``: the steer
+        column of the closure rows of ``A(q)`` against their reactions. A float for NumPy
+        input, an expression for CasADi."""
         rows = self.closure_rows
-        return float(A[rows, self.steer_idx] @ np.asarray(lam).ravel()[rows])
+        column = self.rd.f_constraint(q, 0.0 * q)[0][rows, self.steer_idx]
+        if isinstance(q, ca.SX | ca.MX):
+            return ca.dot(column, lam[rows])
+        return float(np.asarray(column).ravel() @ np.asarray(lam).ravel()[rows])
 
 
 def equilibrium_configuration(rd: ReducedDynamics, speed: float) -> np.ndarray:
@@ -266,6 +283,16 @@ def equilibrium_configuration(rd: ReducedDynamics, speed: float) -> np.ndarray:
     q[rd.lin_q] = rd.equilibrium(speed)[: len(rd.lin_q)]
     q[rd.dep_q] = np.asarray(rd.dependent(q[rd.dep_q], q)).ravel()
     return q
+
+
+def steer_actuators(rd: ReducedDynamics, neural: bool):
+    """How a run's steer demand acts, ``(arms, arm_dir)``: through the body with ``neural``,
+    the arm muscles with hands on the grips (a new :class:`ArmSteering`, ``arm_dir`` None)
+    or the massless arms along their spring direction (:func:`arm_element`, ``arms`` None);
+    both None without ``neural`` or arms (an ideal torque at the steer joint)."""
+    veh = rd.vehicle
+    arms = ArmSteering(rd) if neural and veh.closures else None
+    return arms, (arm_element(veh) if neural and arms is None else None)
 
 
 def steer_direction(rd: ReducedDynamics, q: np.ndarray) -> np.ndarray:

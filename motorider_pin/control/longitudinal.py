@@ -109,6 +109,30 @@ class SpeedController:
             rear_brake=-(1.0 - self.front_share) * B,
         )
 
+    def speed_loop(self, vehicle, speed, reference, v, integral, controlled: bool = True):
+        """The speed loop of a run: the forward speed (the rear wheel's spin rate over
+        ``vehicle.forward_speed_scale``, from all speeds ``v``) follows the set speed
+        ``speed`` [m/s] plus the manoeuvre's reference ``(dV_ref [m/s], dV_ref/dt
+        [m/s^2])``; ``integral`` [m] is the error's integral.
+
+        Returns ``(tau, error, signals)``: the joint torques, shape (nv,) [N m] (drive and
+        rear brake on the forward-speed joint, front brake on ``front_wheel``; zero unless
+        ``controlled``), the speed error [m/s] (the integral's rate) and the recorded
+        signals (``speed_reference`` [m/s], ``drive_torque``, ``front_brake_torque``,
+        ``rear_brake_torque`` [N m]; none unless ``controlled``). Floats and NumPy, or
+        CasADi expressions (then ``tau`` is an SX column)."""
+        wheel, front = vehicle.index(vehicle.forward_speed_joint), vehicle.index("front_wheel")
+        dv_ref, a_ref = reference
+        error = speed + dv_ref - v[wheel] / vehicle.forward_speed_scale
+        tau = ca.SX.zeros(vehicle.nv) if isinstance(error, ca.SX) else np.zeros(vehicle.nv)
+        if not controlled:
+            return tau, error, {}
+        lt = self.torques(error, integral, a_ref)
+        tau[wheel] += lt.rear
+        tau[front] += lt.front_brake
+        return tau, error, {"speed_reference": speed + dv_ref, "drive_torque": lt.drive,
+                            "front_brake_torque": lt.front_brake,
+                            "rear_brake_torque": lt.rear_brake}
 
     def initial_integral(self, torque: float) -> float:
         """The integral state [m] whose demand is ``torque`` [N m] at zero error and zero

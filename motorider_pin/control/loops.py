@@ -75,6 +75,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from motorider_pin.control.pid import pid_law
+
 __all__ = ["LOOPS", "Loop", "active_loops"]
 
 
@@ -120,6 +122,27 @@ class Loop:
     def setpoint_weight(self, gains) -> float:
         """The loop's ``b`` [-] in ``gains`` (a ``ControlGains``); 1 for the leg loop."""
         return getattr(gains, self.setpoint_weight_name) if self.setpoint_weight_name else 1.0
+
+    def measure(self, reference, roll, roll_rate, coordinate, coordinate_rate):
+        """What the loop measures: ``(set point, measurement, its rate)`` of its error signal
+        (module docstring) from the roll reference [rad], the vehicle's roll [rad] and rate
+        [rad/s] and the loop coordinate's value and rate [rad or m, per s]: ``roll`` and
+        ``rider_roll`` follow the roll reference (the rider's roll is the vehicle's plus
+        ``lower_body_roll``), ``pelvis`` holds ``pelvis_y`` at 0. Floats, NumPy arrays (the
+        gain search passes unit rows of the linear state) or CasADi expressions."""
+        if self.signal == "pelvis":
+            return 0.0, coordinate, coordinate_rate
+        if self.signal == "rider_roll":
+            return reference, roll + coordinate, roll_rate + coordinate_rate
+        return reference, roll, roll_rate
+
+    def demand(self, gains, integral, setpoint, measurement, measurement_rate):
+        """The loop's PID law (:func:`~motorider_pin.control.pid.pid_law`) with its gains
+        and set-point weight from ``gains`` (a ``ControlGains``, or any object with the
+        names, e.g. the compiled loop's symbols): ``(demand [N m or N], error)``."""
+        kp, ki, kd = (getattr(gains, g) for g in self.gain_names)
+        return pid_law(kp, ki, kd, integral, setpoint, measurement, measurement_rate,
+                       self.setpoint_weight(gains))
 
 
 #: The loops, in evaluation order.

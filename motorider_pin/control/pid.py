@@ -15,9 +15,27 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-__all__ = ["PID", "PIDOutput", "PIDState"]
+__all__ = ["PID", "PIDOutput", "PIDState", "pid_law"]
 
 DerivativeOn = Literal["measurement", "error"]
+
+
+def pid_law(kp, ki, kd, integral, setpoint, measurement, measurement_rate,
+            setpoint_weight=1.0):
+    """The continuous PID law, unsaturated, derivative on the measurement:
+    ``u = kp (b r - y) + ki I - kd dy/dt`` and the error ``e = r - y`` (``dI/dt``).
+
+    Floats, NumPy arrays or CasADi expressions alike (the Python loop, the gain search's
+    linear rows and the compiled closed loop call it); :meth:`PID.evaluate` is this law
+    with saturation and anti-windup. Units: ``u`` in the output's (N m, N), ``r, y`` in
+    the error's (rad, m), ``I`` in error unit x s, ``dy/dt`` in error unit / s.
+
+    Returns
+    -------
+    (u, e)
+    """
+    u = kp * (setpoint_weight * setpoint - measurement) + ki * integral - kd * measurement_rate
+    return u, setpoint - measurement
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 import pinocchio as pin
 
@@ -203,18 +204,39 @@ def constrained_forward_dynamics(
     return ConstrainedAcceleration(sol[: model.nv], lam[:nc].reshape(-1, 3), lam[nc:])
 
 
-def mechanical_energy(vehicle: Vehicle, q: np.ndarray, v: np.ndarray) -> float:
+def mechanical_energy(vehicle: Vehicle, q, v, dynamics=None):
     """Kinetic + gravitational + spring potential energy [J].
 
     The springs' potential is ``(q - q0)^T K (q - q0) / 2 - preload^T (q - q0)``, so that
-    ``dE/dt = v^T (tau - C v)`` for applied joint forces ``tau``.
+    ``dE/dt = v^T (tau - C v)`` for applied joint forces ``tau``. NumPy ``q, v``
+    [m, rad; m/s, rad/s] give a float (Pinocchio's kinetic and potential energy); CasADi
+    ones an expression, the same sums on ``dynamics`` (a
+    :class:`~motorider_pin.dynamics.reduced.ReducedDynamics` of ``vehicle``): ``v^T M(q) v
+    / 2`` and ``-sum m g . c`` over the bodies' centres of mass from its CasADi twin.
     """
+    dq = q - vehicle.q0
+    springs = 0.5 * dq.T @ vehicle.passive_stiffness @ dq - dq.T @ vehicle.passive_preload
+    if isinstance(q, ca.SX | ca.MX):
+        return _kinetic_and_potential(dynamics, q, v) + springs
     model = vehicle.model
     data = model.createData()
-    dq = q - vehicle.q0
-    springs = 0.5 * dq @ vehicle.passive_stiffness @ dq - vehicle.passive_preload @ dq
     return float(
         pin.computeKineticEnergy(model, data, q, v)
         + pin.computePotentialEnergy(model, data, q)
         + springs
     )
+
+
+def _kinetic_and_potential(rd, q, v):
+    """``v^T M(q) v / 2 - sum m g . c`` (CasADi), from ``rd``'s mass matrix and twin."""
+    model = rd.vehicle.model
+    kinetic = 0.5 * ca.dot(v, ca.mtimes(rd.f_mass(q), v))
+    g = np.asarray(model.gravity.linear)
+    potential = 0.0
+    for jid, (R, p) in enumerate(rd.twin.joint_placements(q)):
+        if jid == 0 or model.inertias[jid].mass == 0.0:
+            continue
+        inertia = model.inertias[jid]
+        com = p + ca.mtimes(R, ca.DM(np.asarray(inertia.lever)))
+        potential -= inertia.mass * ca.dot(ca.DM(g), com)
+    return kinetic + potential

@@ -762,6 +762,20 @@ class ReducedDynamics:
         return ca.Function("velocity", [q, u, *P], [self._null_space(q, u, P)[2]],
                            ["q", "u", *(["p"] if P else [])], ["v"])
 
+    def traced_speeds(self, q: ca.SX, u: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """:attr:`velocity` traced in SX: all speeds ``v = S(q) u`` [m/s, rad/s] and the
+        constraint matrix ``A(q)``, for SX ``q``, ``u``. :attr:`velocity` is an MX graph,
+        which an SX graph cannot call; the compiled closed loop (one SX graph,
+        :mod:`motorider_pin.simulation.closed_loop`) and the arms' steer map in it
+        (:meth:`~motorider_pin.control.arms.ArmSteering.joint_gains`) trace the same solve
+        of the dependent speeds, ``A_d v_d = -A_i u``, here."""
+        n = self.vehicle.nv
+        A, _ = self.f_constraint(q, ca.SX.zeros(n))
+        v = ca.SX.zeros(n)
+        v[self.ind_v] = u
+        v[self.dep_v] = ca.solve(A[:, self.dep_v], -ca.mtimes(A[:, self.ind_v], u))
+        return v, A
+
     @property
     def dependent(self) -> ca.Function:
         """``(q_guess_dep, q) -> q_dep``: dependent coordinates from the holonomic constraints."""

@@ -5,19 +5,21 @@ a)``
 with SciPy and Python controllers in the loop; here every piece is a CasADi SX
 expression, composed into one right-hand side ``dz/dt = f(t, z)``:
 
-* **plant** (:func:`plant_sx`): the reduced dynamics of
+* **plant** (:func:`schur_plant`): the reduced dynamics of
   :class:`~motorider_pin.dynamics.reduced.ReducedDynamics` in a sparse Schur-complement form instead
   of QR on ``S^T M S``: the tree's mass matrix is factorised ``M = L^T D L`` without fill
   (branch-induced sparsity, Featherstone's LTL), the constraint forces come from the small
   system ``(A M^-1 A^T) lambda = -(A M^-1 f + dA/dt v)`` (its matrix ``W^T D^-1 W`` from
   the sparse ``W = L^-T A^T``, solved by ``L D L^T``), and ``du/dt`` are the
   independent entries of ``M^-1 (f + A^T lambda)``; plus the tyre force lags;
-* **controller** (:func:`controller_sx`, a separate function composed in): the PID loops
-  (integrals as states), the neural command (allocation of the demand to excitations,
-  activation dynamics, Hill muscles with force-length-velocity and passive force, as
-  :class:`~motorider_pin.control.neural.NeuralCommand` does) and the longitudinal speed
-  controller (drive and brakes) on the manoeuvre's speed reference, on the
-  loop table (:data:`~motorider_pin.control.loops.LOOPS`) with reference.py's actuators:
+* **controller** (:func:`controller`, a separate function composed in): the laws the
+  Python loop evaluates numerically, called on symbols (the loop table's measurements and
+  PID, the arms' joint state and steer map, the speed loop, the manoeuvre's disturbance,
+  the energy): the PID loops (integrals as states), the neural command (allocation of the
+  demand to excitations, activation dynamics, Hill muscles with force-length-velocity and
+  passive force, as :class:`~motorider_pin.control.neural.NeuralCommand` does) and the
+  longitudinal speed controller (drive and brakes) on the manoeuvre's speed reference, on
+  the loop table (:data:`~motorider_pin.control.loops.LOOPS`) with reference.py's actuators:
   with hands on the grips the steer demand is allocated to both arms' twelve muscles on
   their steer-equivalent moment arms ``R_i = sum_j r_ij s_j(q)`` of
   :class:`~motorider_pin.control.arms.ArmSteering` (the closures' steer map evaluated at
@@ -68,14 +70,18 @@ from types import SimpleNamespace
 import casadi as ca
 import numpy as np
 
-from motorider_pin.control.arms import ArmSteering, arm_element
+from motorider_pin.control.arms import ArmSteering, steer_actuators
 from motorider_pin.control.longitudinal import SpeedController
 from motorider_pin.control.loops import LOOPS, active_loops
+from motorider_pin.dynamics.kkt import mechanical_energy
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.groups import MuscleGroup, muscle_group
 from motorider_pin.rider.muscles import ActivationDynamics, Thelen2003Curves
 from motorider_pin.rider.paths import MultiJointPath
-from motorider_pin.simulation.maneuvers import NotTraceableError
+from motorider_pin.simulation.maneuvers import (  # symbolic_window: it lived here
+    NotTraceableError,
+    symbolic_window,  # noqa: F401
+)
 from motorider_pin.simulation.seat import seat_pair_map
 from motorider_pin.tyres.laws import law_load, solve_dynamic_loads
 
@@ -85,8 +91,8 @@ __all__ = [
     "build_closed_loop",
     "cache_dir",
     "compiler_available",
-    "controller_sx",
-    "plant_sx",
+    "controller",
+    "schur_plant",
 ]
 
 class NotCompilableError(NotTraceableError):
@@ -192,18 +198,17 @@ def _spd_solve(C: list, r: ca.SX) -> ca.SX:
     return ca.vertcat(*x)
 
 
-def speeds_sx(rd: ReducedDynamics, q: ca.SX, u: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """All speeds ``v = S(q) u`` [m/s, rad/s] and the constraint matrix ``A(q)``."""
-    n = rd.vehicle.nv
-    A, _ = rd.f_constraint(q, ca.SX.zeros(n))
-    v = ca.SX.zeros(n)
-    v[rd.ind_v] = u
-    v[rd.dep_v] = ca.solve(A[:, rd.dep_v], -ca.mtimes(A[:, rd.ind_v], u))
-    return v, A
+def schur_plant(rd: ReducedDynamics, q: ca.SX, u: ca.SX, tau: ca.SX,
+                F: ca.SX) -> dict[str, ca.SX]:
+    """The reduced equations of motion of ``rd`` as SX expressions, by another algorithm:
+    the sparse Schur complement of the module docstring.
 
-
-def plant_sx(rd: ReducedDynamics, q: ca.SX, u: ca.SX, tau: ca.SX, F: ca.SX) -> dict[str, ca.SX]:
-    """The reduced equations of motion of ``rd`` as SX expressions.
+    It exists beside :class:`~motorider_pin.dynamics.reduced.ReducedDynamics` (QR on
+    ``S^T M S``, an MX graph) for speed: the compiled loop is one SX graph, and the tree's
+    ``M = L^T D L`` without fill with the constraint forces from the small ``W^T D^-1 W``
+    system traces several times fewer operations than a dense QR of the reduced mass
+    matrix; both give the same accelerations and reactions (``tests/test_closed_loop.py``,
+    ``tests/test_tyre_loads.py``).
 
     Parameters
     ----------
@@ -222,19 +227,15 @@ def plant_sx(rd: ReducedDynamics, q: ca.SX, u: ca.SX, tau: ca.SX, F: ca.SX) -> d
         (constraint forces in constraint-row order, as :attr:`ReducedDynamics.reactions`).
     """
     veh = rd.vehicle
-    v, A = speeds_sx(rd, q, u)
+    v, A = rd.traced_speeds(q, u)
     _, drift = rd.f_constraint(q, v)
     M = rd.f_mass(q)
-    applied = (
-        tau
-        - ca.mtimes(ca.DM(veh.passive_stiffness), q - ca.DM(veh.q0))
-        - ca.mtimes(ca.DM(veh.passive_damping), v)
-        + ca.DM(veh.passive_preload)
-    )
+    applied = (tau - ca.mtimes(ca.DM(veh.passive_stiffness), q - ca.DM(veh.q0))
+               - ca.mtimes(ca.DM(veh.passive_damping), v) + ca.DM(veh.passive_preload))
     if rd.f_aero is not None:  # drag, lift and pitching moment of the set's aero group
         applied += rd.f_aero(q, v)
     nt = len(rd.tyres)
-    laws = list(rd.tyres.values())
+    laws, kin, gamma = list(rd.tyres.values()), None, []
     if nt:
         kin, maps = rd.f_tyre(q, v)
         gamma = [kin[3 * k + 2] for k in range(nt)]
@@ -273,7 +274,15 @@ def plant_sx(rd: ReducedDynamics, q: ca.SX, u: ca.SX, tau: ca.SX, F: ca.SX) -> d
             ca.substitute(normal, m, ca.SX.zeros(nt)), ca.jacobian(normal, m), laws, F, gamma
         )
         lam, acc = ca.substitute([lam, acc], [m], [ca.vertcat(*moments)])
-    lag, lag_x = [], []  # as ReducedDynamics._tyre_lags
+    return {"v": v, "udot": acc[rd.ind_v], "Fdot": _lags(rd, laws, kin, loads, F, gamma),
+            "reactions": lam}
+
+
+def _lags(rd: ReducedDynamics, laws: list, kin, loads, F, gamma) -> ca.SX:
+    """The tyre force lags [N/s], as ReducedDynamics._tyre_lags: lateral, then (with
+    :attr:`~ReducedDynamics.slip`) longitudinal."""
+    nt = len(laws)
+    lag, lag_x = [], []
     for k, tyre in enumerate(laws):
         v_lat, v_long = kin[3 * k], kin[3 * k + 1]
         load = law_load(loads[k])
@@ -284,31 +293,10 @@ def plant_sx(rd: ReducedDynamics, q: ca.SX, u: ca.SX, tau: ca.SX, F: ca.SX) -> d
         else:
             steady = tyre.steady_force(alpha, gamma[k], load)
         lag.append(v_long / tyre.relaxation(load) * (steady - F[k]))
-    lag += lag_x
-    return {"v": v, "udot": acc[rd.ind_v], "Fdot": ca.vertcat(*lag), "reactions": lam}
+    return ca.vertcat(*lag, *lag_x)
 
 
 # ------------------------------------------------------------------------- the muscles
-def energy_sx(rd: ReducedDynamics, q: ca.SX, v: ca.SX) -> ca.SX:
-    """Kinetic + gravitational + spring energy [J], as :func:`~motorider_pin.dynamics.kkt.
-    mechanical_energy` (Pinocchio's kinetic and potential energy plus the springs)."""
-    veh = rd.vehicle
-    model = veh.model
-    kinetic = 0.5 * ca.dot(v, ca.mtimes(rd.f_mass(q), v))
-    g = np.asarray(model.gravity.linear)
-    potential = 0.0
-    for jid, (R, p) in enumerate(rd.twin.joint_placements(q)):
-        if jid == 0 or model.inertias[jid].mass == 0.0:
-            continue
-        inertia = model.inertias[jid]
-        com = p + ca.mtimes(R, ca.DM(np.asarray(inertia.lever)))
-        potential -= inertia.mass * ca.dot(ca.DM(g), com)
-    dq = q - ca.DM(veh.q0)
-    springs = 0.5 * ca.dot(dq, ca.mtimes(ca.DM(veh.passive_stiffness), dq)) - ca.dot(
-        ca.DM(veh.passive_preload), dq)
-    return kinetic + potential + springs
-
-
 def _if(c, a, b):
     return ca.if_else(c, a, b)
 
@@ -509,8 +497,7 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
     direction (:func:`~.control.arms.arm_element`); otherwise each loop's group (or ideal
     torque) on its coordinate."""
     veh = rd.vehicle
-    arms = ArmSteering(rd) if neural and veh.closures else None
-    arm_dir = arm_element(veh) if neural and arms is None else None
+    arms, arm_dir = steer_actuators(rd, neural)
     out = []
     for loop, coord in active_loops(veh.q_names):
         channels: tuple[_Channel, ...]
@@ -530,16 +517,13 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
     return out
 
 
-def joint_gains_sx(rd: ReducedDynamics, arms: ArmSteering, q: ca.SX) -> ca.SX:
-    """:meth:`ArmSteering.joint_gains` in SX: ``s_j = dx_j / d delta`` at ``q``."""
-    veh = rd.vehicle
-    e_steer = np.zeros(len(rd.ind_v))
-    e_steer[veh.independent_speeds.index("steer")] = 1.0
-    return ca.mtimes(ca.DM(arms.C), speeds_sx(rd, q, ca.SX(ca.DM(e_steer)))[0])
-
-
-def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v, I, m):
-    """The rider's controllers, neural command and speed controller as SX expressions.
+def controller(rd, loops: list[_Loop], maneuver, gains, speed, t, q, v, I, m):
+    """The rider's controllers, neural command and speed controller as SX expressions, on
+    the laws the Python loop evaluates numerically: what each loop measures and its PID
+    (:meth:`~motorider_pin.control.loops.Loop.measure`, :meth:`~.control.loops.Loop.demand`),
+    the arms' joint state and steer map (:class:`~motorider_pin.control.arms.ArmSteering`),
+    the speed loop (:meth:`~motorider_pin.control.longitudinal.SpeedController.speed_loop`);
+    the muscles in SX (:func:`_muscle_channel`).
 
     Returns ``(torques, longitudinal, dI, m_dot, signals)``: one torque per actuator channel
     of the loops, in loop order [N m or N] (one per loop, except the steer loop through the
@@ -556,21 +540,13 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
     dI = [None] * (len(signal_names) + 1)
     sig: dict[str, ca.SX] = {"roll_reference": ref, "roll_reference_rate": dref}
     torques, m_dots, off = [], [], 0
-    ad = ActivationDynamics()
-    amin = ad.minimum_activation
     for lp in loops:
-        qc, vc = q[idx[lp.coordinate]], v[idx[lp.coordinate]]
-        if lp.name == "leg":
-            setpoint, meas, rate = 0.0, qc, vc
-        elif lp.name == "lateral":
-            setpoint, meas, rate = ref, phi + qc, dphi + vc
-        else:
-            setpoint, meas, rate = ref, phi, dphi
-        j = signal_names.index(LOOPS[lp.name].signal)
-        e = setpoint - meas
-        demand = (lp.kp * (lp.setpoint_weight * setpoint - meas) + lp.ki * I[j] - lp.kd * rate
-                  if maneuver.controlled else 0.0 * e)
-        dI[j] = e
+        law = LOOPS[lp.name]
+        j = signal_names.index(law.signal)
+        measured = law.measure(ref, phi, dphi, q[idx[lp.coordinate]], v[idx[lp.coordinate]])
+        demand, dI[j] = law.demand(gains, I[j], *measured)
+        if not maneuver.controlled:
+            demand = 0.0 * dI[j]
         sig[f"{lp.name}_demand"] = demand
         if lp.channels[0].group is None:  # an ideal torque (or force) on the coordinate
             sig[f"{lp.name}_delivered"] = demand
@@ -579,29 +555,11 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
         delivered, acts, excs = 0.0, [], []
         for ch in lp.channels:
             nm = len(ch.group.actuators)
-            x = m[off : off + nm]
+            torque, joint, a, u_ex, rates = _muscle_channel(lp, ch, demand, q, v, idx,
+                                                            m[off : off + nm])
             off += nm
-            if lp.arms is not None:  # the arm joints' coordinates and the steer map
-                C = ca.DM(lp.arms.C)
-                qx = ca.mtimes(C, q - ca.DM(rd.vehicle.q0))
-                vx = ca.mtimes(C, v)
-                s = joint_gains_sx(rd, lp.arms, q)
-                nj = qx.numel()
-                qe, ve, w = ([y[j] for j in range(nj)] for y in (qx, vx, s))
-            else:
-                qe, ve, w = q[idx[ch.coordinate]], v[idx[ch.coordinate]], None
-            a = [ca.fmin(ca.fmax(x[i], amin), 1.0) for i in range(nm)]
-            if lp.muscle:
-                G, P, Ft, r, rj = _muscle_terms_sx(ch.group, a, qe, ve, w)
-                u_ex = allocate_activations_sx(G, demand - P, amin)
-                m_dots += [_activation_rate(ad, a[i], u_ex[i]) for i in range(nm)]
-                torque = sum(r[i] * Ft[i] for i in range(nm))
-            else:
-                u_ex = a
-                m_dots += [0.0 * x[i] for i in range(nm)]
-                torque = demand
+            m_dots += rates
             if lp.arms is not None:  # generalised forces on every joint crossed
-                joint = [sum(rj[i][j] * Ft[i] for i in range(nm)) for j in range(nj)]
                 torques += joint
                 sig.update(lp.arms.signals(joint, a))
             else:
@@ -614,28 +572,38 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
         sig[f"{lp.name}_activation_mean"] = sum(acts) / len(acts)
         sig[f"{lp.name}_excitation_max"] = _max(excs)
         sig[f"{lp.name}_delivered"] = delivered
-    longitudinal, dI[-1] = _longitudinal_sx(rd, maneuver, gains, speed, t, v, I[-1], sig)
+    longitudinal, dI[-1], speed_signals = SpeedController.of(rd, gains).speed_loop(
+        veh, speed, maneuver.speed_reference(t), v, I[-1], maneuver.controlled)
+    sig.update(speed_signals)
     return (ca.vertcat(*torques), longitudinal, ca.vertcat(*dI),
             ca.vertcat(*m_dots) if m_dots else ca.SX(0, 1), sig)
 
 
-def _longitudinal_sx(rd, maneuver, gains, speed: float, t, v, integral, sig: dict):
-    """The longitudinal controller (:class:`~.control.longitudinal.SpeedController`) on the
-    manoeuvre's speed reference traced at the symbolic time: its joint torques (nv,) on the
-    wheels [N m] (zero for a passive run), the integral's rate [m/s]; records the speed
-    reference and the drive/brake torques in ``sig`` as the Python path does."""
-    veh = rd.vehicle
-    wheel, front = veh.index(veh.forward_speed_joint), veh.index("front_wheel")
-    dv_ref, a_ref = maneuver.speed_reference(t)
-    err_v = speed + dv_ref - v[wheel] / veh.forward_speed_scale
-    tau = ca.SX.zeros(veh.nv)
-    if maneuver.controlled:
-        lt = SpeedController.of(rd, gains).torques(err_v, integral, a_ref)
-        tau[wheel] += lt.rear
-        tau[front] += lt.front_brake
-        sig.update(speed_reference=speed + dv_ref, drive_torque=lt.drive,
-                   front_brake_torque=lt.front_brake, rear_brake_torque=lt.rear_brake)
-    return tau, err_v
+def _muscle_channel(lp: _Loop, ch: _Channel, demand, q, v, idx: dict, x):
+    """One muscle channel of a loop in SX: the delivered (steer-equivalent) torque [N m or
+    N], the joint torques (through the arms, else None), activations, excitations and the
+    activation rates [1/s]; ideal mode (``lp.muscle`` False) delivers the demand, its
+    activations held (zero rates)."""
+    nm = len(ch.group.actuators)
+    if lp.arms is not None:  # the arm joints' coordinates and the steer map
+        qx, vx = lp.arms.joint_state(q, v)
+        s = lp.arms.joint_gains(q)
+        nj = qx.numel()
+        qe, ve, w = ([y[j] for j in range(nj)] for y in (qx, vx, s))
+    else:
+        qe, ve, w = q[idx[ch.coordinate]], v[idx[ch.coordinate]], None
+    ad = ActivationDynamics()
+    amin = ad.minimum_activation
+    a = [ca.fmin(ca.fmax(x[i], amin), 1.0) for i in range(nm)]
+    if not lp.muscle:
+        return demand, None, a, a, [0.0 * x[i] for i in range(nm)]
+    G, P, Ft, r, rj = _muscle_terms_sx(ch.group, a, qe, ve, w)
+    u_ex = allocate_activations_sx(G, demand - P, amin)
+    rates = [_activation_rate(ad, a[i], u_ex[i]) for i in range(nm)]
+    torque = sum(r[i] * Ft[i] for i in range(nm))
+    joint = ([sum(rj[i][j] * Ft[i] for i in range(nm)) for j in range(nj)]
+             if lp.arms is not None else None)
+    return torque, joint, a, u_ex, rates
 
 
 def _max(xs):
@@ -646,43 +614,13 @@ def _max(xs):
 
 
 def force_map(rd: ReducedDynamics, loops: list[_Loop]) -> np.ndarray:
-    """Where each actuator channel's torque acts (the columns follow :func:`controller_sx`'s
+    """Where each actuator channel's torque acts (the columns follow :func:`controller`'s
     torques): a unit vector on its coordinate, ``C^T`` of :class:`ArmSteering` for the
-    steer loop through the arms (elbows and shoulder elevations), or the massless arms'
-    spring direction for their steer torque; shape (nv, channels). Constant: the
-    state-dependent steer map is in the controller."""
+    steer loop through the arms (elbows and shoulder elevations,
+    :meth:`ArmSteering.joint_forces`), or the massless arms' spring direction for their
+    steer torque; shape (nv, channels). Constant: the state-dependent steer map is in the
+    controller."""
     return np.column_stack([ch.direction for lp in loops for ch in lp.channels])
-
-
-def handlebar_torque_sx(rd: ReducedDynamics, loops: list[_Loop], q: ca.SX, reactions: ca.SX,
-                        sig: dict):
-    """The handlebar torque the Python path records: through the grips' closure reactions
-    with hands on the grips (:meth:`ArmSteering.handlebar_torque`), else the steer loop's
-    delivered torque (None without a steer loop)."""
-    arms = next((lp.arms for lp in loops if lp.arms is not None), None)
-    if arms is None:
-        return sig.get("steer_delivered")
-    A, _ = rd.f_constraint(q, ca.SX.zeros(rd.vehicle.nv))
-    rows = arms.closure_rows
-    return ca.dot(A[rows, arms.steer_idx], reactions[rows])
-
-def _disturbance_sx(rd, maneuver, t, q) -> tuple[ca.SX, dict]:
-    """The manoeuvre's disturbance as generalised forces and its signals: forces on
-    coordinates, and the pelvis-seat pair through the point Jacobians
-    (:func:`~motorider_pin.simulation.seat.seat_pair_map`), its force recorded as
-    ``pelvis_seat_force`` [N]."""
-    veh = rd.vehicle
-    idx = {c: i for i, c in enumerate(veh.q_names)}
-    tau = ca.SX.zeros(veh.nv)
-    sig = {}
-    for coord, force in maneuver.disturbance(t).items():
-        if coord in idx:
-            tau[idx[coord]] += force
-    if maneuver.seat_force is not None:
-        f = maneuver.seat_force(t)
-        tau += f * seat_pair_map(rd)(q)
-        sig["pelvis_seat_force"] = f
-    return tau, sig
 
 
 # ---------------------------------------------------------------------- the closed loop
@@ -1035,19 +973,24 @@ def _build_graph(rd: ReducedDynamics, maneuver, gains, neural: bool) -> ClosedLo
     try:
         traced = maneuver.traced({k: sym[k] for k in maneuver.parameters})
         ref = traced.roll_reference(t), traced.speed_reference(t)
-        dist, dist_sig = _disturbance_sx(rd, traced, t, q)
+        seat_pair = seat_pair_map(rd) if traced.seat_force is not None else None
+        dist, dist_sig = traced.forces(veh, t, q, seat_pair)
         del ref
     except Exception as exc:  # Python control flow on the time: not traceable
         raise NotTraceableError(f"manoeuvre '{maneuver.name}' cannot be traced symbolically: "
                         f"{exc}".splitlines()[0]) from None
     # Speeds first (they do not depend on the forces), then the controller, then the plant.
-    v = speeds_sx(rd, q, u)[0]
-    torques, longitudinal, dI, m_dot, sig = controller_sx(rd, loops, traced, gains_s, speed_s,
-                                                          t, q, v, I, m)
+    v = rd.traced_speeds(q, u)[0]
+    torques, longitudinal, dI, m_dot, sig = controller(rd, loops, traced, gains_s, speed_s,
+                                                       t, q, v, I, m)
     tau = ca.mtimes(ca.DM(force_map(rd, loops)), torques) + dist + longitudinal
     sig.update(dist_sig)
-    pl = plant_sx(rd, q, u, tau, F)
-    handlebar = handlebar_torque_sx(rd, loops, q, pl["reactions"], sig)
+    pl = schur_plant(rd, q, u, tau, F)
+    # The handlebar torque the Python path records: through the grips' closure reactions
+    # with hands on the grips, else the steer loop's delivered torque.
+    arms = next((lp.arms for lp in loops if lp.arms is not None), None)
+    handlebar = (arms.handlebar_torque(q, pl["reactions"]) if arms is not None
+                 else sig.get("steer_delivered"))
     if handlebar is not None:
         sig["handlebar_torque"] = handlebar
     # One graph for repeated subexpressions: the speeds, constraint matrix and its solve are
@@ -1057,7 +1000,7 @@ def _build_graph(rd: ReducedDynamics, maneuver, gains, neural: bool) -> ClosedLo
     zdot, *recorded = ca.cse([
         ca.vertcat(pl["v"], pl["udot"], pl["Fdot"], dI, m_dot),
         pl["v"], tau, ca.vertcat(*[ca.SX(sig[k]) for k in signal_names]), pl["reactions"],
-        energy_sx(rd, q, pl["v"])])
+        mechanical_energy(veh, q, pl["v"], rd)])
     rhs = ca.Function("closed_loop_rhs", [t, z, p], [zdot], ["t", "z", "p"], ["zdot"])
     outputs = ca.Function("closed_loop_outputs", [t, z, p], recorded, ["t", "z", "p"],
                           ["v", "tau", "signals", "reactions", "energy"])

@@ -118,6 +118,27 @@ class Maneuver:
     parameters: Mapping[str, float] = field(default_factory=dict, compare=False)
     factory: Callable[..., Maneuver] | None = field(default=None, compare=False)
 
+    def forces(self, vehicle, t, q, seat_pair=None):
+        """The disturbance at time ``t`` [s] and coordinates ``q``: its generalised forces,
+        shape (nv,) [N, N m] (:attr:`disturbance` on the coordinates the model has, the
+        pelvis-seat pair through ``seat_pair``, the map ``q -> Q`` of
+        :func:`~motorider_pin.simulation.seat.seat_pair_map`, needed with a
+        :attr:`seat_force`), and its signals (``pelvis_seat_force`` [N]). Floats and NumPy,
+        or a symbolic time or ``q`` (then an SX column)."""
+        idx = {c: i for i, c in enumerate(vehicle.q_names)}
+        symbolic = is_symbolic(t) or is_symbolic(q)
+        tau = ca.SX.zeros(vehicle.nv) if symbolic else np.zeros(vehicle.nv)
+        for coord, force in self.disturbance(t).items():
+            if coord in idx:
+                tau[idx[coord]] += force
+        if self.seat_force is None:
+            return tau, {}
+        f = self.seat_force(t)
+        if is_symbolic(f) or f:  # no pair to evaluate while the force is off
+            pair = seat_pair(q)
+            tau += f * (pair if symbolic else np.asarray(pair).ravel())
+        return tau, {"pelvis_seat_force": f}
+
     def traced(self, values: Mapping) -> Maneuver:
         """The same manoeuvre with its :attr:`parameters` replaced by ``values`` (symbols
         of the compiled loop): the factory called again; itself without a factory."""

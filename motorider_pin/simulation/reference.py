@@ -55,12 +55,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from tqdm import tqdm
 
-from motorider_pin.control.arms import ArmSteering, arm_element, equilibrium_configuration
+from motorider_pin.control.arms import equilibrium_configuration, steer_actuators
 from motorider_pin.control.gains import ControlGains
 from motorider_pin.control.longitudinal import SpeedController
 from motorider_pin.control.loops import LOOPS, active_loops
 from motorider_pin.control.neural import NeuralCommand
-from motorider_pin.control.pid import PID
 from motorider_pin.dynamics.kkt import mechanical_energy
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.groups import muscle_group
@@ -142,7 +141,6 @@ def simulate(
     """
     maneuver.check_speed(speed)
     duration, _ = maneuver.stop(speed, duration)  # e.g. braking: before standstill
-    veh = rd.vehicle
     gains = (gains or ControlGains()).at(speed)  # a schedule in speed: the set speed's gains
     if compiled and emg is None:
         try:
@@ -150,276 +148,286 @@ def simulate(
                                 roll_limit, rtol, atol, jit=jit, divergence=divergence)
         except NotTraceableError:
             pass  # untraceable manoeuvre or massless coordinate: the Python loop below
-    n, nu, nt = veh.nv, len(rd.ind_v), rd.n_forces
-    idx = {c: i for i, c in enumerate(veh.q_names)}
-    ui = {c: k for k, c in enumerate(veh.independent_speeds)}
+    loop = _PythonLoop(rd, maneuver, speed, gains, neural, emg)
+    return loop.run(duration, output_step, roll_limit, rtol, atol,
+                    divergence if maneuver.controlled else None)
 
-    # The loop table; the PID's derivative acts on the measurement, as Eq. 11-12 write it.
-    loops = {
-        loop.name: (coord, PID(*(getattr(gains, g) for g in loop.gain_names), name=loop.name,
-                               setpoint_weight=loop.setpoint_weight(gains)))
-        for loop, coord in active_loops(veh.q_names)
-    }
-    group_of = {k: v.muscle_group for k, v in LOOPS.items() if v.muscle_group}
-    # Steering through the body (neural=True): with hands on the grips, the steer demand is
-    # allocated to the arm muscles (elbows and shoulders) and the handlebar torque comes
-    # through the closures; with massless arms (upper body), the arms' torque acts like their
-    # spring.
-    arms = ArmSteering(rd) if neural and veh.closures else None
-    arm_dir = arm_element(veh) if neural and arms is None else None
-    commands: dict[str, list[tuple[str, NeuralCommand]]] = {}  # loop -> [(coordinate, cmd)]
 
-    def loop_commands(loop: str, coord: str, mode: str) -> list[tuple[str, NeuralCommand]]:
-        if loop == "steer" and arms is not None:  # one channel: both arms' muscles
-            return [("arms", arms.command(mode))]
-        return [(coord, NeuralCommand(muscle_group(group_of[loop], coordinate=coord),
-                                      mode=mode))]
+class _PythonLoop:
+    """The set-up of a Python-loop run: the loops of the loop table with their commands
+    (:class:`~motorider_pin.control.neural.NeuralCommand`, or ideal torques), the speed
+    controller, the state layout ``(q, u, F, I, a)`` and the initial state; its
+    :meth:`controls` evaluate the laws of :mod:`motorider_pin.control` on floats, the
+    same functions the compiled loop calls on symbols."""
 
-    for loop, (coord, *_) in loops.items():
-        if loop in group_of and maneuver.controlled:
-            commands[loop] = loop_commands(loop, coord, "muscle" if neural else "ideal_torque")
-    if emg is not None:  # open loop: groups the recording covers get their own commands
-        for loop, (coord, *_) in loops.items():
-            if loop in group_of and loop not in commands:
-                commands[loop] = loop_commands(loop, coord, "muscle")
-    open_loop = {
-        (loop, c): [emg.muscles.index(mu) for mu in cmd.group.muscle_names]
-        for loop, cmds in commands.items()
-        for c, cmd in cmds
-        if emg is not None and set(cmd.group.muscle_names) <= set(emg.muscles)
-    }
-    names = list(loops)
-    sizes = [sum(cmd.state_size for _, cmd in commands.get(k, [])) for k in names]
-    offs = np.cumsum([0, *sizes])
-    # One integral per error signal (loops on the same error share it), and the throttle's.
-    signal_names = list(dict.fromkeys(LOOPS[k].signal for k in names))
-    n_int = len(signal_names) + 1
+    def __init__(self, rd: ReducedDynamics, maneuver: Maneuver, speed: float,
+                 gains: ControlGains, neural: bool, emg) -> None:
+        veh = rd.vehicle
+        self.rd, self.veh, self.maneuver, self.speed, self.gains = rd, veh, maneuver, speed, gains
+        self.n, self.nu, self.nt = veh.nv, len(rd.ind_v), rd.n_forces
+        self.idx = {c: i for i, c in enumerate(veh.q_names)}
+        self.loops = {loop.name: (loop, coord) for loop, coord in active_loops(veh.q_names)}
+        # Steering through the body (neural=True): with hands on the grips, the steer demand
+        # is allocated to the arm muscles (elbows and shoulders) and the handlebar torque
+        # comes through the closures; with massless arms (upper body), the arms' torque acts
+        # like their spring.
+        self.arms, self.arm_dir = steer_actuators(rd, neural)
+        self.emg = emg
+        self.commands = self._commands(neural, emg)
+        self.open_loop = {
+            (loop, c): [emg.muscles.index(mu) for mu in cmd.group.muscle_names]
+            for loop, cmds in self.commands.items()
+            for c, cmd in cmds
+            if emg is not None and set(cmd.group.muscle_names) <= set(emg.muscles)
+        }
+        self.names = list(self.loops)
+        sizes = [sum(cmd.state_size for _, cmd in self.commands.get(k, [])) for k in self.names]
+        self.offs = np.cumsum([0, *sizes])
+        # One integral per error signal (loops on the same error share it), and the
+        # throttle's.
+        self.signal_names = list(dict.fromkeys(LOOPS[k].signal for k in self.names))
+        self.n_int = len(self.signal_names) + 1
+        # Before the speed controller: the equilibria solve warm-started from the model's
+        # cache, so their order moves the initial state by round-off.
+        self.z0 = self._initial_state()
+        self.loads = rd.tyre_loads()
+        self.seat_pair = seat_pair_map(rd) if maneuver.seat_force is not None else None
 
-    q0 = equilibrium_configuration(rd, speed)
-    u0 = rd.configuration(rd.equilibrium(speed), speed)[1].copy()  # rolling at the speed
-    u0[ui["roll"]] = maneuver.initial_roll_rate
-    muscles0 = [cmd.initial_state(0.0) for k in names for _, cmd in commands.get(k, [])]
-    wheel = veh.index(veh.forward_speed_joint)
-    front_wheel = veh.index("front_wheel")
-    longitudinal = SpeedController.of(rd, gains)
-    I0 = np.zeros(n_int)  # the speed integral starts at the torque that holds the speed
-    I0[-1] = longitudinal.initial_integral(rd.drive_torque(speed))
-    z0 = np.concatenate([q0, u0, np.zeros(nt), I0, *muscles0])
-    loads = rd.tyre_loads()
-    seat_pair = seat_pair_map(rd) if maneuver.seat_force is not None else None
+    def _commands(self, neural: bool, emg) -> dict[str, list[tuple[str, NeuralCommand]]]:
+        """Per loop with a muscle group: ``[(coordinate, command)]`` (the steer loop through
+        the arms: one channel of both arms' muscles); open-loop groups of a recorded EMG get
+        their own."""
+        group_of = {k: v.muscle_group for k, v in LOOPS.items() if v.muscle_group}
 
-    def controls(t, q, v, I, m):
-        """Applied joint forces and the signals, at a state."""
-        tau = np.zeros(n)
-        sig: dict[str, float] = {}
-        phi, dphi = q[idx["roll"]], v[idx["roll"]]
+        def loop_commands(loop: str, coord: str, mode: str) -> list[tuple[str, NeuralCommand]]:
+            if loop == "steer" and self.arms is not None:  # one channel: both arms' muscles
+                return [("arms", self.arms.command(mode))]
+            return [(coord, NeuralCommand(muscle_group(group_of[loop], coordinate=coord),
+                                          mode=mode))]
+
+        commands = {}
+        for loop, (_, coord) in self.loops.items():
+            if loop in group_of and self.maneuver.controlled:
+                commands[loop] = loop_commands(loop, coord, "muscle" if neural else "ideal_torque")
+        if emg is not None:  # open loop: groups the recording covers get their own commands
+            for loop, (_, coord) in self.loops.items():
+                if loop in group_of and loop not in commands:
+                    commands[loop] = loop_commands(loop, coord, "muscle")
+        return commands
+
+    def _initial_state(self) -> np.ndarray:
+        """Straight running at the set speed on the equilibrium (the manoeuvre's initial roll
+        rate), zero tyre forces, the speed integral at the torque that holds the speed; sets
+        :attr:`longitudinal`, the speed controller."""
+        rd, speed = self.rd, self.speed
+        q0 = equilibrium_configuration(rd, speed)
+        u0 = rd.configuration(rd.equilibrium(speed), speed)[1].copy()  # rolling at the speed
+        u0[list(self.veh.independent_speeds).index("roll")] = self.maneuver.initial_roll_rate
+        muscles0 = [cmd.initial_state(0.0) for k in self.names
+                    for _, cmd in self.commands.get(k, [])]
+        self.longitudinal = SpeedController.of(rd, self.gains)
+        I0 = np.zeros(self.n_int)
+        I0[-1] = self.longitudinal.initial_integral(rd.drive_torque(speed))
+        return np.concatenate([q0, u0, np.zeros(self.nt), I0, *muscles0])
+
+    def controls(self, t, q, v, I, m):
+        """Applied joint forces [N, N m], the signals, the integrals' and the muscle states'
+        rates at a state."""
+        maneuver, idx = self.maneuver, self.idx
+        tau = np.zeros(self.n)
         ref, dref = maneuver.roll_reference(t)
-        dI = np.zeros(n_int)
+        sig: dict[str, float] = {"roll_reference": ref, "roll_reference_rate": dref}
+        dI = np.zeros(self.n_int)
         m_dots: list[np.ndarray] = []
-        sig["roll_reference"] = ref
-        sig["roll_reference_rate"] = dref
-        for k, loop in enumerate(names):
-            coord, law = loops[loop]
-            if loop == "leg":  # set point 0 on the pelvis displacement
-                setpoint, meas, meas_rate = 0.0, q[idx[coord]], v[idx[coord]]
-            elif loop == "lateral":  # the rider's roll: vehicle roll + lower-body roll
-                setpoint, meas, meas_rate = ref, phi + q[idx[coord]], dphi + v[idx[coord]]
-            else:
-                setpoint, meas, meas_rate = ref, phi, dphi
-            j = signal_names.index(LOOPS[loop].signal)
-            out_pid = law.evaluate(I[j], setpoint, meas, meas_rate)
-            demand = out_pid.output if maneuver.controlled else 0.0
-            dI[j] = out_pid.integral_rate
-            sig[f"{loop}_demand"] = demand
-            if loop not in commands:  # an ideal torque (or force) on the coordinate
+        phi, dphi = q[idx["roll"]], v[idx["roll"]]
+        for k, name in enumerate(self.names):
+            law, coord = self.loops[name]
+            j = self.signal_names.index(law.signal)
+            measured = law.measure(ref, phi, dphi, q[idx[coord]], v[idx[coord]])
+            demand, dI[j] = law.demand(self.gains, I[j], *measured)
+            demand = demand if maneuver.controlled else 0.0
+            sig[f"{name}_demand"] = demand
+            if name not in self.commands:  # an ideal torque (or force) on the coordinate
                 tau[idx[coord]] += demand
-                sig[f"{loop}_delivered"] = demand
+                sig[f"{name}_delivered"] = demand
                 continue
-            cmds, state = commands[loop], m[offs[k] : offs[k + 1]]
-            through_arms = loop == "steer" and arms is not None
-            delivered, start, acts, excs = 0.0, 0, [], []
-            for c, cmd in cmds:
-                x = state[start : start + cmd.state_size]
-                start += cmd.state_size
-                if through_arms:  # the arm joints' coordinates and the steer map
-                    qc, vc = arms.joint_state(q, v)
-                    w = arms.joint_gains(q)
-                else:
-                    qc, vc, w = q[idx[c]], v[idx[c]], None
-                if (loop, c) in open_loop:  # recorded EMG drives the group; no demand
-                    u_emg = np.asarray(emg.excitation_at(t)).ravel()[open_loop[loop, c]]
-                    a = cmd.activation_dynamics.clamp(x)
-                    m_dots.append(cmd.activation_dynamics.derivative(a, u_emg))
-                    out = cmd.derivative(x, 0.0, qc, vc, w)  # its forces, not its rates
-                    activation, excitation = a, u_emg
-                else:
-                    out = cmd.derivative(x, demand, qc, vc, w)
-                    activation, excitation = out.activation, out.excitation
-                    m_dots.append(out.state_derivative)
-                torque = out.delivered_torque  # steer-equivalent through the arms
-                if through_arms:  # at every joint the muscles cross
-                    tau += arms.C.T @ out.joint_torques
-                    sig.update(arms.signals(out.joint_torques, activation))
-                elif arm_dir is not None and loop == "steer":
-                    tau += torque * arm_dir  # the arms turn the bars, reacting on the body
-                else:
-                    tau[idx[c]] += torque
-                delivered += torque
-                acts.append(activation)
-                excs.append(excitation)
-                for mu, a_i, u_i in zip(cmd.group.muscle_names, activation, excitation,
-                                        strict=True):
-                    sig[f"activation_{mu}"], sig[f"excitation_{mu}"] = a_i, u_i
-            sig[f"{loop}_activation_mean"] = float(np.mean(np.concatenate(acts)))
-            sig[f"{loop}_excitation_max"] = float(np.max(np.concatenate(excs)))
-            sig[f"{loop}_delivered"] = delivered
+            sig.update(self._muscles(t, name, demand, q, v, m[self.offs[k] : self.offs[k + 1]],
+                                     tau, m_dots))
         # Longitudinal control: the forward speed (rear wheel rate) follows the reference.
-        dv_ref, a_ref = maneuver.speed_reference(t)
-        err_v = speed + dv_ref - v[wheel] / veh.forward_speed_scale
-        lt = longitudinal.torques(err_v, I[-1], a_ref)
-        if maneuver.controlled:
-            tau[wheel] += lt.rear
-            tau[front_wheel] += lt.front_brake
-            sig.update(speed_reference=speed + dv_ref, drive_torque=lt.drive,
-                       front_brake_torque=lt.front_brake, rear_brake_torque=lt.rear_brake)
-        dI[-1] = err_v
-        for coord, force in maneuver.disturbance(t).items():
-            if coord in idx:
-                tau[idx[coord]] += force
-        if seat_pair is not None:  # the pelvis-seat pair through the point Jacobians
-            f = maneuver.seat_force(t)
-            if f:
-                tau += f * np.asarray(seat_pair(q)).ravel()
-            sig["pelvis_seat_force"] = f
+        tau_v, dI[-1], speed_signals = self.longitudinal.speed_loop(
+            self.veh, self.speed, maneuver.speed_reference(t), v, I[-1], maneuver.controlled)
+        tau += tau_v
+        sig.update(speed_signals)
+        tau_d, disturbance_signals = maneuver.forces(self.veh, t, q, self.seat_pair)
+        tau += tau_d
+        sig.update(disturbance_signals)
         return tau, sig, dI, (np.concatenate(m_dots) if m_dots else np.zeros(0))
 
-    def split(z):
-        return (
-            z[:n],
-            z[n : n + nu],
-            z[n + nu : n + nu + nt],
-            z[n + nu + nt : n + nu + nt + n_int],
-            z[n + nu + nt + n_int :],
-        )
+    def _muscles(self, t, loop: str, demand: float, q, v, state, tau, m_dots) -> dict:
+        """The loop's muscle commands on ``demand``: their torques added to ``tau``, their
+        state rates appended to ``m_dots``; returns their signals."""
+        arms, sig = self.arms, {}
+        through_arms = loop == "steer" and arms is not None
+        delivered, start, acts, excs = 0.0, 0, [], []
+        for c, cmd in self.commands[loop]:
+            x = state[start : start + cmd.state_size]
+            start += cmd.state_size
+            if through_arms:  # the arm joints' coordinates and the steer map
+                (qc, vc), w = arms.joint_state(q, v), arms.joint_gains(q)
+            else:
+                qc, vc, w = q[self.idx[c]], v[self.idx[c]], None
+            if (loop, c) in self.open_loop:  # recorded EMG drives the group; no demand
+                u_emg = np.asarray(self.emg.excitation_at(t)).ravel()[self.open_loop[loop, c]]
+                a = cmd.activation_dynamics.clamp(x)
+                m_dots.append(cmd.activation_dynamics.derivative(a, u_emg))
+                out = cmd.derivative(x, 0.0, qc, vc, w)  # its forces, not its rates
+                activation, excitation = a, u_emg
+            else:
+                out = cmd.derivative(x, demand, qc, vc, w)
+                activation, excitation = out.activation, out.excitation
+                m_dots.append(out.state_derivative)
+            torque = out.delivered_torque  # steer-equivalent through the arms
+            if through_arms:  # at every joint the muscles cross
+                tau += arms.joint_forces(out.joint_torques)
+                sig.update(arms.signals(out.joint_torques, activation))
+            elif self.arm_dir is not None and loop == "steer":
+                tau += torque * self.arm_dir  # the arms turn the bars, reacting on the body
+            else:
+                tau[self.idx[c]] += torque
+            delivered += torque
+            acts.append(activation)
+            excs.append(excitation)
+            for mu, a_i, u_i in zip(cmd.group.muscle_names, activation, excitation, strict=True):
+                sig[f"activation_{mu}"], sig[f"excitation_{mu}"] = a_i, u_i
+        sig[f"{loop}_activation_mean"] = float(np.mean(np.concatenate(acts)))
+        sig[f"{loop}_excitation_max"] = float(np.max(np.concatenate(excs)))
+        sig[f"{loop}_delivered"] = delivered
+        return sig
 
-    def rhs(t, z):
-        q, u, F, I, m = split(z)
-        # The speeds do not depend on the applied forces: one cheap call for the controllers,
-        # then the equations of motion in one call.
-        v = np.asarray(rd.velocity(q, u)).ravel()
-        tau, _, dI, m_dot = controls(t, q, v, I, m)
-        _, ud, dF = rd.ode(q, u, tau, F, loads)
+    def split(self, z):
+        """``(q, u, F, I, a)`` of a state."""
+        n, nu, nt, ni = self.n, self.nu, self.nt, self.n_int
+        return (z[:n], z[n : n + nu], z[n + nu : n + nu + nt],
+                z[n + nu + nt : n + nu + nt + ni], z[n + nu + nt + ni :])
+
+    def rhs(self, t, z):
+        """``dz/dt``: the speeds do not depend on the applied forces, so one cheap call for
+        the controllers, then the equations of motion in one call."""
+        q, u, F, I, m = self.split(z)
+        v = np.asarray(self.rd.velocity(q, u)).ravel()
+        tau, _, dI, m_dot = self.controls(t, q, v, I, m)
+        _, ud, dF = self.rd.ode(q, u, tau, F, self.loads)
         return np.concatenate([v, np.asarray(ud).ravel(), np.asarray(dF).ravel(), dI, m_dot])
 
-    times = np.arange(0.0, duration + 0.5 * output_step, output_step)
-    rec: dict[str, list] = {"q": [], "v": [], "tau": [], "energy": [], "residual": []}
-    signals: dict[str, list[float]] = {}
-    z = z0.copy()
-    status = "completed"
-
-    def record(t, z, residual):
-        q, u, F, I, m = split(z)
+    def record(self, t, z, residual, rec: dict, signals: dict) -> dict:
+        """Append the outputs at an output time to ``rec`` and ``signals``; returns the
+        signals of that time."""
+        rd, veh = self.rd, self.veh
+        q, u, F, I, m = self.split(z)
         v = np.asarray(rd.velocity(q, u)).ravel()
-        tau, sig, _, _ = controls(t, q, v, I, m)
-        args = [q, u, tau, F] if nt else [q, u, tau]
-        lam = np.asarray(rd.reactions(*args)).ravel()
-        sig.update(
-            {
-                f"{wc.name}_normal_load": lam[i]
-                for wc, i in zip(veh.contacts, rd.normal_rows, strict=True)
-            }
-        )
+        tau, sig, _, _ = self.controls(t, q, v, I, m)
+        lam = np.asarray(rd.reactions(*([q, u, tau, F] if self.nt else [q, u, tau]))).ravel()
+        sig.update({f"{wc.name}_normal_load": lam[i]
+                    for wc, i in zip(veh.contacts, rd.normal_rows, strict=True)})
         for k, end in enumerate(rd.tyres):
             sig[f"{end}_lateral_force"] = F[k]
         sig.update(rd.contact_signals(q, lam, F))
         # Handlebar torque of the rider's active arms: through the grips' closure reactions
         # (hands on the grips; passive arm forces included), else the arms' torque itself.
-        if arms is not None:
-            sig["handlebar_torque"] = arms.handlebar_torque(q, lam)
+        if self.arms is not None:
+            sig["handlebar_torque"] = self.arms.handlebar_torque(q, lam)
         elif "steer_delivered" in sig:
             sig["handlebar_torque"] = sig["steer_delivered"]
-        sig["forward_speed"] = v[wheel] / veh.forward_speed_scale
-        rec["q"].append(q.copy())
-        rec["v"].append(v)
-        rec["tau"].append(tau)
-        rec["energy"].append(mechanical_energy(veh, q, v))
-        rec["residual"].append(residual)
+        sig["forward_speed"] = v[veh.index(veh.forward_speed_joint)] / veh.forward_speed_scale
+        for key, val in (("q", q.copy()), ("v", v), ("tau", tau),
+                         ("energy", mechanical_energy(veh, q, v)), ("residual", residual)):
+            rec[key].append(val)
         for key, val in sig.items():
             signals.setdefault(key, []).append(float(val))
         return sig
 
-    record(0.0, z, float(np.abs(np.asarray(rd.f_holonomic(z[:n]))).max()))
-    # Progress on stderr when it is a terminal (tqdm disables itself otherwise).
-    bar = tqdm(
-        total=len(times) - 1,
-        desc=f"simulate {maneuver.name}",
-        unit="step",
-        disable=None,
-        leave=False,
-    )
-    # Divergence watch: every complete window of output samples (controlled runs only).
-    watch = divergence if maneuver.controlled else None
-    per_window = max(1, round(watch.window / output_step)) if watch else 0
-    steer_i = idx["steer"]
-    outcome = "completed"
-    for k in range(1, len(times)):
-        bar.update(1)
-        t0, t1 = times[k - 1], times[k]
+    def run(self, duration, output_step, roll_limit, rtol, atol, watch) -> SimulationResult:
+        """Integrate from the initial state to ``duration`` [s] (or an event), LSODA
+        between output times, the dependent coordinates projected at each; ``watch`` the
+        divergence rule (None: not checked)."""
+        rd, veh = self.rd, self.veh
+        times = np.arange(0.0, duration + 0.5 * output_step, output_step)
+        rec: dict[str, list] = {"q": [], "v": [], "tau": [], "energy": [], "residual": []}
+        signals: dict[str, list[float]] = {}
+        z = self.z0.copy()
+        self.record(0.0, z, float(np.abs(np.asarray(rd.f_holonomic(z[: self.n]))).max()), rec,
+                    signals)
+        # Progress on stderr when it is a terminal (tqdm disables itself otherwise).
+        bar = tqdm(total=len(times) - 1, desc=f"simulate {self.maneuver.name}", unit="step",
+                   disable=None, leave=False)
+        # Divergence watch: every complete window of output samples (controlled runs only).
+        per_window = max(1, round(watch.window / output_step)) if watch else 0
+        roll, outcome, status = self.idx["roll"], "completed", "completed"
+        for k in range(1, len(times)):
+            bar.update(1)
+            t0, t1 = times[k - 1], times[k]
+            z, said, outcome = self._step(t0, t1, z, rtol, atol)
+            if z is None:  # the integrator or the projection failed: said says how
+                status = said
+                break
+            sig = self.record(t1, z, said, rec, signals)  # said: the residual
+            status, outcome = _events(veh, sig, z[roll], roll_limit, t1)
+            if outcome == "completed" and watch and k % per_window == 0:
+                found = watch.check(per_window, np.array(rec["v"])[:, self.idx["steer"]],
+                                    np.asarray(signals["roll_reference"])
+                                    - np.array(rec["q"])[:, roll],
+                                    np.asarray(signals["roll_reference_rate"]) == 0.0)
+                if found:
+                    status, outcome = f"diverged at t = {t1:.3f} s: {found}", "diverged"
+            if outcome != "completed":
+                break
+        bar.close()
+        return self._result(times, rec, signals, status, outcome)
+
+    def _step(self, t0, t1, z, rtol, atol):
+        """LSODA from ``t0`` to ``t1`` [s] and the projection onto the constraints: ``(z,
+        residual before the projection, "completed")``, or ``(None, status, outcome)``."""
+        rd = self.rd
         try:
-            sol = solve_ivp(rhs, (t0, t1), z, method="LSODA", rtol=rtol, atol=atol)
+            sol = solve_ivp(self.rhs, (t0, t1), z, method="LSODA", rtol=rtol, atol=atol)
         except (RuntimeError, ValueError, FloatingPointError) as exc:
-            status = f"failed at t = {t0:.4f} s: {exc}".splitlines()[0]
-            outcome = "integrator_failure"
-            break
+            return None, f"failed at t = {t0:.4f} s: {exc}".splitlines()[0], "integrator_failure"
         if not sol.success or not np.all(np.isfinite(sol.y[:, -1])):
             reason = sol.message if not sol.success else "the state is not finite"
-            status, outcome = f"failed at t = {t0:.4f} s: {reason}", "integrator_failure"
-            break
+            return None, f"failed at t = {t0:.4f} s: {reason}", "integrator_failure"
         z = sol.y[:, -1].copy()
-        q = z[:n]
+        q = z[: self.n]
         residual = float(np.abs(np.asarray(rd.f_holonomic(q))).max())
         try:
             q[rd.dep_q] = np.asarray(rd.dependent(q[rd.dep_q], q)).ravel()
         except RuntimeError as exc:
-            status = f"failed at t = {t1:.4f} s: constraint projection: {exc}"
-            outcome = "integrator_failure"
-            break
-        z[:n] = q
-        sig = record(t1, z, residual)
-        if abs(q[idx["roll"]]) > roll_limit:
-            status, outcome = f"capsize at t = {t1:.3f} s (|roll| > {roll_limit} rad)", "capsize"
-            break
-        lost = [wc.name for wc in veh.contacts if sig[f"{wc.name}_normal_load"] <= 0.0]
-        if lost:
-            status = f"contact loss ({', '.join(lost)} wheel) at t = {t1:.3f} s"
-            outcome = "contact_loss"
-            break
-        if watch and k % per_window == 0:
-            found = watch.check(
-                per_window,
-                np.array(rec["v"])[:, steer_i],
-                np.asarray(signals["roll_reference"]) - np.array(rec["q"])[:, idx["roll"]],
-                np.asarray(signals["roll_reference_rate"]) == 0.0,
-            )
-            if found:
-                status, outcome = f"diverged at t = {t1:.3f} s: {found}", "diverged"
-                break
-    bar.close()
-    completed = outcome == "completed"
-    status = "completed" if completed else status
-    m = len(rec["q"])
-    return SimulationResult(
-        t=times[:m],
-        q=np.array(rec["q"]),
-        v=np.array(rec["v"]),
-        q_names=veh.q_names,
-        tau=np.array(rec["tau"]),
-        energy=np.array(rec["energy"]),
-        constraint_residual=np.array(rec["residual"]),
-        signals={k: np.array(v) for k, v in signals.items()},
-        urdf=veh.urdf, road=veh.road.to_yaml() if veh.road else "",
-        completed=completed,
-        status=status,
-        outcome=outcome,
-        end_time=float(times[m - 1]),
-    )
+            return (None, f"failed at t = {t1:.4f} s: constraint projection: {exc}",
+                    "integrator_failure")
+        z[: self.n] = q
+        return z, residual, "completed"
+
+    def _result(self, times, rec, signals, status, outcome) -> SimulationResult:
+        """The run's result: what was recorded, up to the end or the event."""
+        veh = self.veh
+        completed = outcome == "completed"
+        m = len(rec["q"])
+        return SimulationResult(
+            t=times[:m], q=np.array(rec["q"]), v=np.array(rec["v"]), q_names=veh.q_names,
+            tau=np.array(rec["tau"]), energy=np.array(rec["energy"]),
+            constraint_residual=np.array(rec["residual"]),
+            signals={k: np.array(v) for k, v in signals.items()},
+            urdf=veh.urdf, road=veh.road.to_yaml() if veh.road else "",
+            completed=completed, status="completed" if completed else status,
+            outcome=outcome, end_time=float(times[m - 1]),
+        )
+
+
+def _events(veh, sig: dict, roll: float, roll_limit: float, t: float) -> tuple[str, str]:
+    """``(status, outcome)`` at output time ``t`` [s]: capsize (``|roll| > roll_limit``
+    [rad]), contact loss (a wheel's normal load <= 0), or completed."""
+    if abs(roll) > roll_limit:
+        return f"capsize at t = {t:.3f} s (|roll| > {roll_limit} rad)", "capsize"
+    lost = [wc.name for wc in veh.contacts if sig[f"{wc.name}_normal_load"] <= 0.0]
+    if lost:
+        return f"contact loss ({', '.join(lost)} wheel) at t = {t:.3f} s", "contact_loss"
+    return "completed", "completed"

@@ -247,10 +247,9 @@ def closed_loop(
     gains = gains.at(speed)
     tau = activation_lags()[1] if activation is True else float(activation or 0.0)
     op = operating_point(rd, speed, roll)
-    A, B = op.A, op.B
     free = op.b_drive is not None
-    states, inputs = [*rd.states, *(["forward_speed"] * free)], list(rd.vehicle.inputs)
-    n = A.shape[0]
+    states = [*rd.states, *(["forward_speed"] * free)]
+    n = op.A.shape[0]
     active = _loops(rd, loops)
     lagged = [loop for loop, _ in active if tau > 0 and LOOPS[loop].muscle_group is not None]
     # Loops on the same error share one integral (two integrators of one signal would leave
@@ -259,58 +258,82 @@ def closed_loop(
     m = len(signals)
     speed_ki = free and gains.speed_ki != 0.0  # a speed integral only with integral action
     N = n + m + len(lagged) + speed_ki
+    A_cl = _with_speed_controller(op, gains, N, speed_ki)
+    B_r, C_phi = np.zeros(N), np.zeros(N)
+    C_phi[states.index("roll")] = 1.0
+    K_u = [_close(A_cl, B_r, gains, loop, _demand_row(gains, loop, coord, states, N,
+                                                      n + signals.index(SIGNAL[loop])),
+                  _input_column(rd, op, loop, coord, through_body, N, n),
+                  n + m + lagged.index(loop) if loop in lagged else None, tau)
+           for loop, coord in active]
+    return A_cl, B_r, C_phi, K_u
+
+def _with_speed_controller(op, gains, N: int, speed_ki: bool) -> np.ndarray:
+    """The closed-loop matrix, ``N x N``, with the plant and the speed controller (the
+    drive branch, with a free forward speed): ``dT = -kp dV + ki dI_V``, ``dI_V/dt =
+    -dV``."""
+    n = op.A.shape[0]
     A_cl = np.zeros((N, N))
-    A_cl[:n, :n] = A
-    # The speed controller: dT = -kp dV + ki dI_V, dI_V/dt = -dV.
-    if free:
+    A_cl[:n, :n] = op.A
+    if op.b_drive is not None:
         A_cl[:n, n - 1] -= gains.speed_kp * op.b_drive
     if speed_ki:
         A_cl[:n, N - 1] = gains.speed_ki * op.b_drive
         A_cl[N - 1, n - 1] = -1.0
-    B_r = np.zeros(N)
-    C_phi = np.zeros(N)
-    C_phi[states.index("roll")] = 1.0
-    K_u = []
-    for loop, coord in active:
-        kp, ki, kd = (getattr(gains, f"{loop}_{g}") for g in ("kp", "ki", "kd"))
-        y = np.zeros(N)
-        dy = np.zeros(N)
-        if loop == "leg":  # set point 0 on the pelvis displacement
-            y[states.index(coord)], dy[states.index(f"{coord}_rate")] = 1.0, 1.0
-            ref = 0.0
-        elif loop == "lateral":  # the rider's roll: vehicle roll + lower-body roll
-            y[[states.index("roll"), states.index(coord)]] = 1.0
-            dy[[states.index("roll_rate"), states.index(f"{coord}_rate")]] = 1.0
-            ref = 1.0
-        else:
-            y[states.index("roll")], dy[states.index("roll_rate")] = 1.0, 1.0
-            ref = 1.0
-        b = np.zeros(N)
-        if loop == "steer" and through_body:
-            d = steer_direction(rd, op.q)
-            b[:n] = sum(B[:, k] * d[rd.vehicle.index(rd.vehicle.inputs[i])]
-                        for k, i in enumerate(inputs))
-        else:
-            name = next(i for i in inputs if rd.vehicle.inputs[i] == coord)
-            b[:n] = B[:, inputs.index(name)]
-        K = -kp * y - kd * dy
-        j = n + signals.index(SIGNAL[loop])
-        K[j] = ki
-        kr = kp * LOOPS[loop].setpoint_weight(gains) * ref  # u = kp (b r - y) + ...
-        if loop in lagged:  # dT/dt = (u - T) / tau; the plant gets T
-            li = n + m + lagged.index(loop)
-            A_cl[li, :] += K / tau
-            A_cl[li, li] -= 1.0 / tau
-            B_r[li] += kr / tau
-            A_cl[:, li] += b
-        else:
-            A_cl += np.outer(b, K)
-            B_r += b * kr
-        if not A_cl[j].any():  # the integral's own row, once per signal
-            A_cl[j, :] -= y
-            B_r[j] += ref
-        K_u.append((K, kr))
-    return A_cl, B_r, C_phi, K_u
+    return A_cl
+
+
+def _close(A_cl, B_r, gains, loop: str, row: tuple, b, li: int | None, tau: float):
+    """Close one loop (in place), its demand ``u = K x + kr r`` (``row``: K, kr, the measured
+    row, the set point per unit reference, the integral's index, of :func:`_demand_row`)
+    onto input column ``b``: through its activation lag state ``li`` (``dT/dt = (u - T) /
+    tau``, the plant gets ``T``), or directly (``li`` None); its error's integral row once
+    per signal. Returns ``(K, kr)``."""
+    K, kr, y, ref, j = row
+    if li is None:
+        A_cl += np.outer(b, K)
+        B_r += b * kr
+    else:
+        A_cl[li, :] += K / tau
+        A_cl[li, li] -= 1.0 / tau
+        B_r[li] += kr / tau
+        A_cl[:, li] += b
+    if not A_cl[j].any():  # the integral's own row, once per signal
+        A_cl[j, :] -= y
+        B_r[j] += ref
+    return K, kr
+
+
+def _demand_row(gains, loop: str, coord: str, states: list, N: int, j: int):
+    """The loop's demand as a row of the closed-loop state, ``u = K x + k_r r``: the loop
+    table's measurement and PID law (:meth:`~motorider_pin.control.loops.Loop.measure`,
+    :meth:`~motorider_pin.control.loops.Loop.demand`, the simulation's) evaluated on unit
+    rows (linear in the state and the reference); also the measured row ``y``, the set
+    point per unit reference (0 for the leg loop) and ``j``, the error integral's index."""
+    law = LOOPS[loop]
+    unit = np.eye(N)
+    roll, roll_rate = unit[states.index("roll")], unit[states.index("roll_rate")]
+    coordinate, rate = unit[states.index(coord)], unit[states.index(f"{coord}_rate")]
+    ref, y, dy = law.measure(1.0, roll, roll_rate, coordinate, rate)
+    K = law.demand(gains, unit[j], 0.0, y, dy)[0]  # the feedback: u at r = 0
+    kr = law.demand(gains, 0.0, ref, 0.0, 0.0)[0]  # the reference's share: u at x = 0
+    return K, kr, y, ref, j
+
+
+def _input_column(rd, op, loop: str, coord: str, through_body: bool, N: int, n: int):
+    """How the loop's torque enters the linear plant, a column of the closed-loop state:
+    through the body for the steer loop (:func:`~motorider_pin.control.arms.steer_direction`)
+    with ``through_body``, else at the loop's coordinate."""
+    B, inputs = op.B, list(rd.vehicle.inputs)
+    b = np.zeros(N)
+    if loop == "steer" and through_body:
+        d = steer_direction(rd, op.q)
+        b[:n] = sum(B[:, k] * d[rd.vehicle.index(rd.vehicle.inputs[i])]
+                    for k, i in enumerate(inputs))
+    else:
+        name = next(i for i in inputs if rd.vehicle.inputs[i] == coord)
+        b[:n] = B[:, inputs.index(name)]
+    return b
 
 
 def spectrum(rd: ReducedDynamics, speed: float, gains: ControlGains,
