@@ -1,3 +1,3 @@
-"""Simulation: the compiled closed loop, the Python reference loop, the seat coupling and the
-run file.
+"""Simulation: the manoeuvres, the compiled closed loop, the Python reference loop, the seat
+coupling and the run file.
 """
