@@ -462,12 +462,8 @@ class _Channel:
 
 @dataclass(frozen=True)
 class _Loop:
-    name: str
+    name: str  # its row of the loop table (LOOPS): what it measures, its PID law
     coordinate: str
-    kp: float
-    ki: float
-    kd: float
-    setpoint_weight: float  # b in kp (b r - y) [-]
     channels: tuple[_Channel, ...]
     muscle: bool  # False: the groups' activations are states with zero rate (ideal mode)
     arms: ArmSteering | None = None  # steer demand -> the arm muscles (steer-equivalent)
@@ -495,7 +491,8 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
     muscles on the elbows and shoulders, one channel (:class:`~.control.arms.ArmSteering`);
     with ``neural`` and massless arms, the steer group acting along the arms' spring
     direction (:func:`~.control.arms.arm_element`); otherwise each loop's group (or ideal
-    torque) on its coordinate."""
+    torque) on its coordinate. ``gains`` is not read (kept for the callers): the actuators
+    do not depend on the gains, which the controller reads as the graph's symbols."""
     veh = rd.vehicle
     arms, arm_dir = steer_actuators(rd, neural)
     out = []
@@ -512,8 +509,7 @@ def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
                          else _unit(veh, coord))
             channels = (_Channel(coord, muscle_group(loop.muscle_group, coordinate=coord),
                                  direction),)
-        out.append(_Loop(loop.name, coord, *(getattr(gains, g) for g in loop.gain_names),
-                         loop.setpoint_weight(gains), channels, neural, steer_arms))
+        out.append(_Loop(loop.name, coord, channels, neural, steer_arms))
     return out
 
 
