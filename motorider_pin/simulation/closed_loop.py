@@ -95,6 +95,7 @@ __all__ = [
     "schur_plant",
 ]
 
+
 class NotCompilableError(NotTraceableError):
     """The model has a massless coordinate (e.g. a radial tyre spring's travel, which the
     contact constraint alone decides): its mass matrix is singular, so the compiled plant's

@@ -261,12 +261,13 @@ def closed_loop(
     A_cl = _with_speed_controller(op, gains, N, speed_ki)
     B_r, C_phi = np.zeros(N), np.zeros(N)
     C_phi[states.index("roll")] = 1.0
-    K_u = [_close(A_cl, B_r, gains, loop, _demand_row(gains, loop, coord, states, N,
-                                                      n + signals.index(SIGNAL[loop])),
+    K_u = [_close(A_cl, B_r, _demand_row(gains, loop, coord, states, N,
+                                         n + signals.index(SIGNAL[loop])),
                   _input_column(rd, op, loop, coord, through_body, N, n),
                   n + m + lagged.index(loop) if loop in lagged else None, tau)
            for loop, coord in active]
     return A_cl, B_r, C_phi, K_u
+
 
 def _with_speed_controller(op, gains, N: int, speed_ki: bool) -> np.ndarray:
     """The closed-loop matrix, ``N x N``, with the plant and the speed controller (the
@@ -283,7 +284,7 @@ def _with_speed_controller(op, gains, N: int, speed_ki: bool) -> np.ndarray:
     return A_cl
 
 
-def _close(A_cl, B_r, gains, loop: str, row: tuple, b, li: int | None, tau: float):
+def _close(A_cl, B_r, row: tuple, b, li: int | None, tau: float):
     """Close one loop (in place), its demand ``u = K x + kr r`` (``row``: K, kr, the measured
     row, the set point per unit reference, the integral's index, of :func:`_demand_row`)
     onto input column ``b``: through its activation lag state ``li`` (``dT/dt = (u - T) /
