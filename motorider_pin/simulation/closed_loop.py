@@ -205,10 +205,11 @@ def schur_plant(rd: ReducedDynamics, q: ca.SX, u: ca.SX, tau: ca.SX,
     the sparse Schur complement of the module docstring.
 
     It exists beside :class:`~motorider_pin.dynamics.reduced.ReducedDynamics` (QR on
-    ``S^T M S``, an MX graph) for speed: the compiled loop is one SX graph, and the tree's
-    ``M = L^T D L`` without fill with the constraint forces from the small ``W^T D^-1 W``
-    system traces several times fewer operations than a dense QR of the reduced mass
-    matrix; both give the same accelerations and reactions (``tests/test_closed_loop.py``,
+    ``S^T M S``, an MX graph) for speed: the compiled loop is one SX graph, whose
+    operations are its run time; the tree's ``M = L^T D L`` without fill and the small
+    ``W^T D^-1 W`` system keep it sparse, where the dense QR that ``casadi.solve`` traces
+    would not (:func:`_spd_solve`: a sixth of its operations). Both give the same
+    accelerations and reactions (``tests/test_closed_loop.py``,
     ``tests/test_tyre_loads.py``).
 
     Parameters
