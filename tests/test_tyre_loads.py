@@ -21,7 +21,7 @@ from motorider_pin.cli.main import main
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.contact import contact_offset
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.closed_loop import plant_sx
+from motorider_pin.simulation.closed_loop import schur_plant as plant_sx
 from motorider_pin.stability.turning import linearise_turn, steady_turn
 from motorider_pin.tyres.laws import solve_dynamic_loads
 
@@ -468,7 +468,8 @@ def test_braking_run_tends_to_rolling_at_first_order(tmp_path):
     the slip model's roll history approaches the rolling model's, tenfold per decade of
     longitudinal stiffness. (With the magic formula the friction ellipse takes lateral grip
     away under braking, which rolling does not model: no such limit.)"""
-    from motorider_pin.simulation.reference import Maneuver, simulate
+    from motorider_pin.simulation.maneuvers import Maneuver
+    from motorider_pin.simulation.reference import simulate
 
     brake = Maneuver(
         "brake",
