@@ -24,7 +24,7 @@ def bio():
 
 def _gains(rider: str, speed: float = 20.0) -> ControlGains:
     """The shipped gains (a schedule in speed) at ``speed`` [m/s]."""
-    from motorider_pin.cli.main import default_gains_path
+    from motorider_pin.control.gains import default_gains_path
 
     return ControlGains.from_file(default_gains_path(build_vehicle("seed-motorcycle",
                                                                    rider=rider))).at(speed)

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 import motorider_pin.simulation.closed_loop as closed_loop
-from motorider_pin.cli.main import default_gains_path, main
+from motorider_pin.cli.main import main
+from motorider_pin.control.gains import default_gains_path
 from motorider_pin.dynamics.kkt import mechanical_energy
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle

@@ -18,7 +18,10 @@ import pytest
 import yaml
 from conftest import REPO
 
+import motorider_pin.cli.eigen as eigen_cli
 import motorider_pin.cli.main as cli
+import motorider_pin.cli.simulate as simulate_cli
+import motorider_pin.studies.tune as studies_tune
 from motorider_pin import sweep
 from motorider_pin.cli.args import JSON, Output, check_output_folder, check_outputs
 from motorider_pin.errors import UsageError
@@ -51,7 +54,8 @@ def no_model(monkeypatch):
     def refuse(args):
         raise AssertionError("the model was built before the input was checked")
 
-    monkeypatch.setattr(cli, "build_from_args", refuse)
+    for module in (eigen_cli, simulate_cli):
+        monkeypatch.setattr(module, "build_from_args", refuse)
 
 
 def _files(folder: Path) -> list[str]:
@@ -275,7 +279,7 @@ def test_tune_loop_the_model_lacks_is_exit_2(tmp_path, capsys, monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("tune ran")
 
-    monkeypatch.setattr(cli, "tune", refuse)
+    monkeypatch.setattr(studies_tune, "tune", refuse)
     out = tmp_path / "g.yaml"
     code, _, err = run(
         ["tune", "seed-motorcycle", "--rider", "rigid", "--loops", "lean", "--out", out], capsys
@@ -295,7 +299,7 @@ def _fake_tune(stable: bool):
 
 
 def test_tune_unstable_result_exit_1_one_line_and_says_what_it_wrote(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr(cli, "tune", _fake_tune(stable=False))
+    monkeypatch.setattr(studies_tune, "tune", _fake_tune(stable=False))
     out = tmp_path / "g.yaml"
     code, stdout, err = run(
         ["tune", "benchmark", "--loops", "steer", "--speeds", "2:4:3", "--out", out], capsys
@@ -315,7 +319,7 @@ def test_tune_default_loops_follow_the_model(tmp_path, capsys, monkeypatch):
         seen["loops"] = loops
         return _fake_tune(True)(rd, speeds, loops, seed, maxiter)
 
-    monkeypatch.setattr(cli, "tune", tune)
+    monkeypatch.setattr(studies_tune, "tune", tune)
     out = tmp_path / "g.yaml"
     code, stdout, err = run(["tune", "benchmark", "--speeds", "3", "--out", out], capsys)
     assert code == 0, err
@@ -534,7 +538,10 @@ def test_nothing_below_the_cli_imports_it():
 def test_one_parser_module_for_the_text_formats():
     """``START:STOP:N``, ``NAME=VALUE`` and finite numbers are parsed in formats.py only."""
     graph = _package_imports()
-    for module in ("motorider_pin.cli.main", "motorider_pin.cli.viz", "motorider_pin.sweep"):
+    for module in (
+        "motorider_pin.cli.eigen", "motorider_pin.cli.simulate", "motorider_pin.cli.viz",
+        "motorider_pin.sweep",
+    ):
         deps = set().union(
             *(d for m, d in graph.items() if m == module or m.startswith(module + "."))
         )
@@ -663,7 +670,7 @@ def test_environment_failure_is_exit_1_one_line(tmp_path, capsys, monkeypatch, e
     def fail(*args, **kwargs):
         raise exc
 
-    monkeypatch.setattr(cli, "write_json", fail)
+    monkeypatch.setattr(eigen_cli, "write_json", fail)
     code, _, err = run(
         ["eigen", "benchmark", "--speeds", "0:1:2", "--json", tmp_path / "b.json"], capsys
     )

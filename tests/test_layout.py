@@ -178,4 +178,4 @@ def test_nothing_below_the_cli_imports_it():
 
 def test_the_graph_sees_function_level_imports():
     # The checker itself: an import inside a function (cli's lazy plotting) is an edge.
-    assert f"{PACKAGE}.viz.plots" in _imports()[f"{PACKAGE}.cli.main"]
+    assert f"{PACKAGE}.viz.plots" in _imports()[f"{PACKAGE}.cli.eigen"]

@@ -23,7 +23,7 @@ def seed_rigid():
 
 @pytest.fixture(scope="module")
 def rigid_gains():
-    from motorider_pin.cli.main import default_gains_path
+    from motorider_pin.control.gains import default_gains_path
 
     # The shipped gains are a schedule in speed: the tests here run at 20 m/s.
     return ControlGains.from_file(
@@ -163,7 +163,7 @@ def test_cli_simulate_writes_the_run(tmp_path, capsys):
 
 
 def test_cli_simulate_without_shipped_gains_is_exit_2(tmp_path, capsys, monkeypatch):
-    import motorider_pin.cli.main as cli
+    import motorider_pin.cli.simulate as cli
 
     monkeypatch.setattr(cli, "default_gains_path", lambda vehicle: tmp_path / "none.yaml")
     out = tmp_path / "run.npz"

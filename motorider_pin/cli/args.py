@@ -5,11 +5,14 @@
 * :func:`check_outputs`: every output path checked before any work: its suffix names a
   supported format, it is not an input file, no two outputs are the same file, and its
   folder takes a new file;
-* :func:`check_output_folder`: the same for an output folder.
+* :func:`check_output_folder`: the same for an output folder;
+* :func:`plot_output`, :func:`tyre_speeds`: a plot output, speeds the tyre model can run at;
+* the commands' limits (``MAX_DURATION``, ``MAX_DECEL``, ``MAX_TUNE_*``, ``TUNE_LOOPS``).
 
 Every failure is a one-line :class:`~motorider_pin.errors.UsageError` (exit status 2). The
-command modules (:mod:`motorider_pin.cli.main`, :mod:`motorider_pin.cli.viz`,
-:mod:`motorider_pin.sweep`) import this module; it imports none of them.
+command modules (:mod:`motorider_pin.cli.eigen`, :mod:`~motorider_pin.cli.simulate`,
+:mod:`~motorider_pin.cli.sweep`, :mod:`~motorider_pin.cli.tir`, :mod:`~motorider_pin.cli.viz`)
+import this module; it imports none of them.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import parse_sets
@@ -26,11 +30,18 @@ from motorider_pin.io import check_folder_writable, check_writable
 from motorider_pin.model.road import Road, load_road
 from motorider_pin.model.vehicle import build_vehicle
 from motorider_pin.params.sets import OPTIONS, available_sets
+from motorider_pin.tyres.laws import check_tyre_speeds
 
 __all__ = [
+    "DEFAULT_TUNE_LOOPS",
     "HTML",
     "JSON",
+    "MAX_DECEL",
+    "MAX_DURATION",
+    "MAX_TUNE_GENERATIONS",
+    "MAX_TUNE_SPEEDS",
     "NPZ",
+    "TUNE_LOOPS",
     "YAML",
     "Output",
     "build_from_args",
@@ -38,13 +49,27 @@ __all__ = [
     "check_outputs",
     "model_arguments",
     "model_inputs",
+    "plot_output",
     "plot_suffixes",
+    "tyre_speeds",
 ]
 
 JSON = (".json",)
 NPZ = (".npz",)
 YAML = (".yaml", ".yml")
 HTML = (".html", ".htm")
+
+#: ``simulate``: the longest run [s]; at the 10 ms output step that is 60,001 samples.
+MAX_DURATION = 600.0
+#: ``eigen --decel``: the largest |deceleration| [m/s^2] (beyond 2 g no tyre holds).
+MAX_DECEL = 20.0
+#: ``tune``: most speeds in ``--speeds`` (each costs a linearisation per evaluation) and
+#: most generations.
+MAX_TUNE_SPEEDS = 50
+MAX_TUNE_GENERATIONS = 1000
+#: ``tune``: loops, and the ones tuned when ``--loops`` is not given (those the model has).
+TUNE_LOOPS = ("steer", "lean", "lateral", "leg")
+DEFAULT_TUNE_LOOPS = ("steer", "lean")
 
 
 def plot_suffixes() -> tuple[str, ...]:
@@ -68,6 +93,19 @@ class Output:
     path: str | os.PathLike | None
     suffixes: tuple[str, ...] | None = ()
     kind: str = "a file"
+
+
+def plot_output(flag: str, path: str | None) -> Output:
+    """A plot output (any suffix Matplotlib writes), for :func:`check_outputs`."""
+    return Output(flag, path, None, "a plot")
+
+
+def tyre_speeds(vehicle, option: str, text: Any, speeds: Any) -> None:
+    """A usage error naming ``option`` for speeds [m/s] the vehicle's tyre model cannot run at."""
+    try:
+        check_tyre_speeds(vehicle.tyre, speeds)
+    except ValueError as exc:
+        raise UsageError(f"{option} {text}: {exc}") from None
 
 
 def _same_file(a: Path, b: Path) -> bool:
