@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 import yaml
-from conftest import DATA
+from conftest import DATA, REPO
 
 from motorider_pin.cli.main import main
 from motorider_pin.params.sets import load_parameter_set
@@ -136,3 +137,33 @@ def test_console_script_runs():
         check=False,
     )
     assert proc.returncode == 0 and "eigen" in proc.stdout
+
+
+#: What ``motorider eigen`` must not import: the sweep's, the viewers' and the plots' stacks,
+#: and the SciPy submodules only other commands use (``tune``'s quasi-Monte Carlo,
+#: ``simulate --emg``'s filters).
+NOT_FOR_EIGEN = (
+    "xarray", "dask", "distributed", "zarr", "matplotlib", "meshcat", "biorbd",
+    "scipy.stats", "scipy.signal",
+)
+
+
+def test_eigen_imports_none_of_the_sweep_or_viz_stack(tmp_path):
+    """``motorider eigen`` as a user runs it (a fresh process, this checkout first on the
+    path): every module it imports, from ``-X importtime``, is none of NOT_FOR_EIGEN."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(REPO), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    out = tmp_path / "b.json"
+    proc = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "motorider_pin.cli", "eigen", "benchmark",
+         "--speeds", "0:10:1000", "--json", str(out)],
+        capture_output=True, text=True, check=False, env=env, cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert json.loads(out.read_text())["model"] == "benchmark"
+    imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines()
+                if line.startswith("import time:") and line.count("|") == 2}
+    assert "motorider_pin.stability.eigen_sweep" in imported  # the output is what we think
+    heavy = sorted(m for m in imported
+                   if any(m == h or m.startswith(h + ".") for h in NOT_FOR_EIGEN))
+    assert heavy == []
