@@ -148,31 +148,28 @@ def pelvis_disturbance_case(rider: str, tyre: str, duration: float, out: Path) -
     }
 
 
-def reproduce_seed(
-    out: Path,
-    fidelities: tuple[str, ...] = ("rigid", "upper_body"),
-    quick: bool = False,
-    progress: Callable[[str], None] = print,
-) -> Path:
-    """Run the analyses and write ``out/index.html`` (returns its path).
+def _mode_summary(sweep) -> dict[str, dict]:
+    """Every named lateral mode of a sweep (weave, wobble, capsize and the rider modes that
+    take part): its frequency range [Hz], largest real part [1/s] and stability crossings."""
+    summary = {}
+    for label in lateral_labels(sweep):
+        j = sweep.column(label)
+        f = sweep.frequencies_hz[:, j]
+        summary[label] = {
+            "frequency_hz_range": [float(f.min()), float(f.max())],
+            "max_real_part": float(sweep.eigenvalues[:, j].real.max()),
+            "stability_crossings": [
+                {"speed": c["speed"], "to": c["to"]}
+                for c in sweep.stability_crossings
+                if c["mode"] == label
+            ],
+        }
+    return summary
 
-    Parameters
-    ----------
-    out : Path
-        Folder (created if missing).
-    fidelities : tuple of str
-        Rider fidelities of the corner and lane change on rigid rolling (the eigen-sweeps
-        always cover all three; the biomechanical rider is left out here, its runs take
-        long). The paper's pelvis disturbance at 60 m/s runs with linear and Magic Formula
-        tyres for all three riders (:func:`pelvis_disturbance_case`; quick mode: linear
-        tyres, rigid and upper-body riders).
-    quick : bool
-        Fewer speeds and shorter manoeuvres (for smoke tests).
-    """
-    out.mkdir(parents=True, exist_ok=True)
-    sections: list[str] = []
-    n_speeds = 41 if quick else 161
-    # Eigen-sweeps.
+
+def _eigen_sweeps(out: Path, n_speeds: int, progress: Callable[[str], None]):
+    """The eigen-sweeps of every rider fidelity on rigid rolling and linear tyres, plotted
+    into ``out``: the table rows and the sweeps by tyre and rider."""
     eig_rows = []
     sweeps_by_tyre: dict[str, dict] = {}
     for tyre in ("rigid", "linear"):
@@ -186,27 +183,18 @@ def reproduce_seed(
             plot_eigen_sweep(
                 sweep, out / f"{stem}.png", title=f"seed-motorcycle, {rider} rider, {tyre} tyres"
             )
-            # Every named lateral mode (weave, wobble, capsize and the rider modes that take
-            # part), with its stability crossings.
-            summary = {}
-            for label in lateral_labels(sweep):
-                j = sweep.column(label)
-                f = sweep.frequencies_hz[:, j]
-                summary[label] = {
-                    "frequency_hz_range": [float(f.min()), float(f.max())],
-                    "max_real_part": float(sweep.eigenvalues[:, j].real.max()),
-                    "stability_crossings": [
-                        {"speed": c["speed"], "to": c["to"]}
-                        for c in sweep.stability_crossings
-                        if c["mode"] == label
-                    ],
-                }
             eig_rows.append(
-                (rider, tyre, len(sweep.states), summary, sweep.critical_speeds, f"{stem}.png")
+                (rider, tyre, len(sweep.states), _mode_summary(sweep), sweep.critical_speeds,
+                 f"{stem}.png")
             )
-    # Manoeuvres on rigid rolling.
+    return eig_rows, sweeps_by_tyre
+
+
+def _rigid_maneuvers(out: Path, fidelities: tuple[str, ...], duration: float,
+                     progress: Callable[[str], None]) -> list[dict]:
+    """The corner and the lane change at 20 m/s on rigid rolling for each fidelity with
+    shipped gains (runs and plots into ``out``): one table row per run."""
     runs = []
-    duration = 3.0 if quick else 6.0
     cases = [
         ("corner", 20.0, MANEUVERS["corner"](math.radians(41.0))),
         ("lane_change", 20.0, MANEUVERS["lane_change"]()),
@@ -244,36 +232,23 @@ def reproduce_seed(
                     "plot": f"{stem}.png",
                 }
             )
-    # The paper's pelvis disturbance at 60 m/s, with tyres, for every rider.
-    disturbance_rows = []
-    riders = ("rigid", "upper_body") if quick else ("rigid", "upper_body", "biomechanical")
-    for tyre in ("linear",) if quick else ("linear", "magic_formula"):
-        for rider in riders:
-            progress(f"simulate: pelvis disturbance at 60 m/s, {rider} rider, {tyre} tyres")
-            row = pelvis_disturbance_case(rider, tyre, duration, out)
-            disturbance_rows.append(row)
-    write_json(
-        out / "summary.json",
-        {
-            "eigen": [
-                {"rider": r, "tyre": t, "states": n, "modes": s, "critical_speeds": c}
-                for r, t, n, s, c, _ in eig_rows
-            ],
-            "maneuvers": runs,
-            "pelvis_disturbance": disturbance_rows,
-            "paper": PAPER,
-        },
-    )
+    return runs
 
-    def cell(value) -> str:
-        text = f"{value:.2f}" if isinstance(value, float) else str(value or "")
-        return f"<td>{html.escape(text)}</td>"
 
-    def table(rows, cols):
-        head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
-        body = "".join("<tr>" + "".join(cell(r.get(c)) for c in cols) + "</tr>" for r in rows)
-        return f"<table><tr>{head}</tr>{body}</table>"
+def _cell(value) -> str:
+    text = f"{value:.2f}" if isinstance(value, float) else str(value or "")
+    return f"<td>{html.escape(text)}</td>"
 
+
+def _table(rows, cols) -> str:
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in cols)
+    body = "".join("<tr>" + "".join(_cell(r.get(c)) for c in cols) + "</tr>" for r in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _maneuver_sections(runs: list[dict], disturbance_rows: list[dict]) -> list[str]:
+    """The page's manoeuvre tables (against the paper; the pelvis disturbance) and plots."""
+    sections: list[str] = []
     cols = [
         "maneuver",
         "rider",
@@ -284,7 +259,7 @@ def reproduce_seed(
         "status",
     ]
     paper_rows = [{"maneuver": k, **v} for k, v in PAPER.items()]
-    sections.append("<h2>Manoeuvres against the paper</h2>" + table(runs + paper_rows, cols))
+    sections.append("<h2>Manoeuvres against the paper</h2>" + _table(runs + paper_rows, cols))
     sections.append(
         "<p>Differences: the paper does not state the cornering speed or radius, its "
         "controller gains, the rider's mass distribution beyond Table 2 or any tyre data; "
@@ -305,7 +280,7 @@ def reproduce_seed(
         "(negative: the oscillation decays). The closed-loop max real part is the "
         "linearisation's (straight running, over the activation lags; the <code>spectrum"
         "</code> block of the gains file holds it at the scheduled speeds).</p>"
-        + table(disturbance_rows, dcols)
+        + _table(disturbance_rows, dcols)
     )
     for r in runs + disturbance_rows:
         sections.append(
@@ -313,7 +288,13 @@ def reproduce_seed(
             f"{', ' + html.escape(r['tyre']) + ' tyres' if 'tyre' in r else ''}</h3>"
             f"<img src='{r['plot']}' width='900'>"
         )
-    sections.append("<h2>Eigenvalues against speed</h2>")
+    return sections
+
+
+def _eigen_sections(out: Path, eig_rows, sweeps_by_tyre: dict[str, dict]) -> list[str]:
+    """The page's eigenvalue part: the fidelity comparison with linear tyres (plotted into
+    ``out``) and each sweep's mode table and plot."""
+    sections = ["<h2>Eigenvalues against speed</h2>"]
     if "linear" in sweeps_by_tyre:
         sweeps = sweeps_by_tyre["linear"]
         labels = comparison_labels(sweeps)
@@ -346,6 +327,55 @@ def reproduce_seed(
             f"<pre>{html.escape(json.dumps({'critical_speeds': crit}))}</pre>"
             f"<img src='{png}' width='900'>"
         )
+    return sections
+
+
+def reproduce_seed(
+    out: Path,
+    fidelities: tuple[str, ...] = ("rigid", "upper_body"),
+    quick: bool = False,
+    progress: Callable[[str], None] = print,
+) -> Path:
+    """Run the analyses and write ``out/index.html`` (returns its path).
+
+    Parameters
+    ----------
+    out : Path
+        Folder (created if missing).
+    fidelities : tuple of str
+        Rider fidelities of the corner and lane change on rigid rolling (the eigen-sweeps
+        always cover all three; the biomechanical rider is left out here, its runs take
+        long). The paper's pelvis disturbance at 60 m/s runs with linear and Magic Formula
+        tyres for all three riders (:func:`pelvis_disturbance_case`; quick mode: linear
+        tyres, rigid and upper-body riders).
+    quick : bool
+        Fewer speeds and shorter manoeuvres (for smoke tests).
+    """
+    out.mkdir(parents=True, exist_ok=True)
+    eig_rows, sweeps_by_tyre = _eigen_sweeps(out, 41 if quick else 161, progress)
+    duration = 3.0 if quick else 6.0  # of the manoeuvres [s]
+    runs = _rigid_maneuvers(out, fidelities, duration, progress)
+    # The paper's pelvis disturbance at 60 m/s, with tyres, for every rider.
+    disturbance_rows = []
+    riders = ("rigid", "upper_body") if quick else ("rigid", "upper_body", "biomechanical")
+    for tyre in ("linear",) if quick else ("linear", "magic_formula"):
+        for rider in riders:
+            progress(f"simulate: pelvis disturbance at 60 m/s, {rider} rider, {tyre} tyres")
+            disturbance_rows.append(pelvis_disturbance_case(rider, tyre, duration, out))
+    write_json(
+        out / "summary.json",
+        {
+            "eigen": [
+                {"rider": r, "tyre": t, "states": n, "modes": s, "critical_speeds": c}
+                for r, t, n, s, c, _ in eig_rows
+            ],
+            "maneuvers": runs,
+            "pelvis_disturbance": disturbance_rows,
+            "paper": PAPER,
+        },
+    )
+    sections = _maneuver_sections(runs, disturbance_rows)
+    sections += _eigen_sections(out, eig_rows, sweeps_by_tyre)
     page = (
         "<!doctype html><html><head><meta charset='utf-8'><title>motorider_pin: seed "
         "paper reproduction</title><style>body{font-family:sans-serif;max-width:1000px;"
