@@ -21,7 +21,6 @@ from motorider_pin.params.sets import (
     available_sets,
     load_parameter_set,
 )
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, SimulationResult, simulate
 from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
 from motorider_pin.stability.turning import steady_turn, turn_eigenvalues
 
@@ -45,3 +44,19 @@ __all__ = [
     "steady_turn",
     "turn_eigenvalues",
 ]
+
+#: Loaded on first use (PEP 562): the simulation brings SciPy's integrators, the rider's
+#: muscles and the controllers, which ``motorider eigen`` and the eigen API do without.
+_SIMULATION = ("MANEUVERS", "ControlGains", "SimulationResult", "simulate")
+
+
+def __getattr__(name: str):
+    if name in _SIMULATION:
+        from motorider_pin.simulation import reference
+
+        return getattr(reference, name)
+    raise AttributeError(f"module 'motorider_pin' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

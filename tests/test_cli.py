@@ -140,11 +140,12 @@ def test_console_script_runs():
 
 
 #: What ``motorider eigen`` must not import: the sweep's, the viewers' and the plots' stacks,
-#: and the SciPy submodules only other commands use (``tune``'s quasi-Monte Carlo,
-#: ``simulate --emg``'s filters).
+#: the SciPy submodules only other commands use (``tune``'s quasi-Monte Carlo, ``simulate
+#: --emg``'s filters), and the package's stages above the eigen-sweep.
 NOT_FOR_EIGEN = (
     "xarray", "dask", "distributed", "zarr", "matplotlib", "meshcat", "biorbd",
-    "scipy.stats", "scipy.signal",
+    "scipy.stats", "scipy.signal", "motorider_pin.control", "motorider_pin.simulation",
+    "motorider_pin.studies", "motorider_pin.sweep", "motorider_pin.viz",
 )
 
 

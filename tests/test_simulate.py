@@ -163,7 +163,7 @@ def test_cli_simulate_writes_the_run(tmp_path, capsys):
 
 
 def test_cli_simulate_without_shipped_gains_is_exit_2(tmp_path, capsys, monkeypatch):
-    import motorider_pin.cli.simulate as cli
+    import motorider_pin.control.gains as cli
 
     monkeypatch.setattr(cli, "default_gains_path", lambda vehicle: tmp_path / "none.yaml")
     out = tmp_path / "run.npz"

@@ -7,6 +7,9 @@
   folder takes a new file;
 * :func:`check_output_folder`: the same for an output folder;
 * :func:`plot_output`, :func:`tyre_speeds`: a plot output, speeds the tyre model can run at;
+* :class:`LazyChoices`, :class:`LazyText`: choices and help text that need a module only a
+  command uses (the simulation's manoeuvres), imported when the argument is parsed or its
+  help shown, not when the parser is built (``motorider eigen`` does not load them);
 * the commands' limits (``MAX_DURATION``, ``MAX_DECEL``, ``MAX_TUNE_*``, ``TUNE_LOOPS``).
 
 Every failure is a one-line :class:`~motorider_pin.errors.UsageError` (exit status 2). The
@@ -19,7 +22,7 @@ from __future__ import annotations
 
 import argparse
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -43,6 +46,8 @@ __all__ = [
     "NPZ",
     "TUNE_LOOPS",
     "YAML",
+    "LazyChoices",
+    "LazyText",
     "Output",
     "build_from_args",
     "check_output_folder",
@@ -93,6 +98,42 @@ class Output:
     path: str | os.PathLike | None
     suffixes: tuple[str, ...] | None = ()
     kind: str = "a file"
+
+
+class LazyChoices(Sequence[str]):
+    """An argument's ``choices`` listed by ``names()`` on first use (parsing the argument,
+    its help, its error message), not when the parser is built.
+
+    Give the argument a ``metavar``: argparse lists the choices of an argument without one
+    while adding it. ``%(choices)s`` in its help lists them when the help is shown.
+    """
+
+    def __init__(self, names: Callable[[], Iterable[str]]) -> None:
+        self._names = names
+        self._cache: tuple[str, ...] | None = None
+
+    def _all(self) -> tuple[str, ...]:
+        if self._cache is None:
+            self._cache = tuple(self._names())
+        return self._cache
+
+    def __getitem__(self, index):  # type: ignore[override]
+        return self._all()[index]
+
+    def __len__(self) -> int:
+        return len(self._all())
+
+
+class LazyText:
+    """Help text made by ``make()`` when the help is shown: set it as an attribute of the
+    argument's action and write ``%(name)s`` in its help (argparse formats the help with the
+    action's attributes)."""
+
+    def __init__(self, make: Callable[[], str]) -> None:
+        self._make = make
+
+    def __str__(self) -> str:
+        return self._make()
 
 
 def plot_output(flag: str, path: str | None) -> Output:

@@ -2,7 +2,8 @@
 speed, and a model's description.
 
 Registered by :mod:`motorider_pin.cli.main` (:func:`register_cli`). Matplotlib is imported
-only for ``--plot``.
+only for ``--plot``, the simulation's gains (for the brake balance) only for ``--decel`` and
+its help.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import pinocchio as pin
 from motorider_pin.cli.args import (
     JSON,
     MAX_DECEL,
+    LazyText,
     Output,
     build_from_args,
     check_outputs,
@@ -32,7 +34,6 @@ from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, parse_sets, parse_speeds
 from motorider_pin.io import write_json
 from motorider_pin.params.sets import available_sets
-from motorider_pin.simulation.reference import ControlGains
 from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
 from motorider_pin.stability.quasi_steady import quasi_steady
 
@@ -60,6 +61,13 @@ def _finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
+def _front_share() -> float:
+    """The default gains' brake balance: the front share of the braking force [-]."""
+    from motorider_pin.simulation.reference import ControlGains
+
+    return ControlGains().speed_brake_front_share
+
+
 def _checked_speeds(args: argparse.Namespace) -> np.ndarray:
     """``--speeds`` [m/s], ``--set``, the outputs and ``--decel``, checked before any work."""
     speeds = parse_speeds(args.speeds)
@@ -84,7 +92,7 @@ def _linearised(args: argparse.Namespace, vehicle) -> ReducedDynamics:
     if args.decel is None:
         return ReducedDynamics(vehicle)
     # the quasi-steady braking (accelerating) state, with its load transfer
-    rd = quasi_steady(vehicle, args.decel, ControlGains().speed_brake_front_share)
+    rd = quasi_steady(vehicle, args.decel, _front_share())
     lifted = [wc.name for wc, n in zip(vehicle.contacts, rd.normal_loads, strict=True)
               if not n > 0]
     if lifted:
@@ -288,14 +296,14 @@ def register_cli(subparsers: Any) -> None:
         default="0:10:101",
         help=f"START:STOP:N in m/s, N <= {MAX_SPEEDS} (default 0:10:101)",
     )
-    eig.add_argument(
+    decel = eig.add_argument(
         "--decel",
         type=float,
         metavar="A",
         help="linearise quasi-steady braking at A m/s^2 held (negative: accelerating), with "
-        "the load transfer; brake balance: front share "
-        f"{ControlGains().speed_brake_front_share:g} of the braking force",
+        "the load transfer; brake balance: front share %(front_share)s of the braking force",
     )
+    decel.front_share = LazyText(lambda: f"{_front_share():g}")
     road_argument(eig)
     eig.add_argument("--json", metavar="OUT.json", help="write the results as JSON (*.json)")
     eig.add_argument("--plot", metavar="OUT.png", help="write a plot (*.png, .svg, .pdf, ...)")

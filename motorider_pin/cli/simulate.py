@@ -1,9 +1,10 @@
 """``motorider simulate``, ``motorider tune`` and ``motorider reproduce-seed``: time runs of
 the manoeuvres, the PID gain search and the seed paper's analyses.
 
-Registered by :mod:`motorider_pin.cli.main` (:func:`register_cli`). The gain search (SciPy's
-optimisers and quasi-Monte Carlo), the EMG reader (SciPy's signal processing), the plots and
-the paper's study are imported only by the command that uses them.
+Registered by :mod:`motorider_pin.cli.main` (:func:`register_cli`). The simulation (SciPy's
+integrators, the rider's muscles and controllers), the gain search (SciPy's optimisers and
+quasi-Monte Carlo), the EMG reader (SciPy's signal processing), the plots and the paper's
+study are imported only by the command that uses them: building the parser loads none.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import itertools
 import math
 import os
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import yaml
@@ -26,6 +27,7 @@ from motorider_pin.cli.args import (
     NPZ,
     TUNE_LOOPS,
     YAML,
+    LazyChoices,
     Output,
     build_from_args,
     check_output_folder,
@@ -37,13 +39,14 @@ from motorider_pin.cli.args import (
     road_from_args,
     tyre_speeds,
 )
-from motorider_pin.control.gains import default_gains_path
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import parse_sets, parse_speeds, plain
 from motorider_pin.io import atomic_write
 from motorider_pin.params.sets import available_sets
-from motorider_pin.simulation.reference import MANEUVERS, ControlGains, simulate
+
+if TYPE_CHECKING:
+    from motorider_pin.simulation.reference import ControlGains
 
 __all__ = ["register_cli"]
 
@@ -52,9 +55,17 @@ _MANEUVER_OPTIONS = {"target_roll": ("corner", "lane_change", "brake"), "decel":
                      "accel": ("accelerate",)}
 
 
+def _maneuver_names() -> tuple[str, ...]:
+    from motorider_pin.simulation.reference import MANEUVERS
+
+    return tuple(MANEUVERS)
+
+
 def _maneuver(args: argparse.Namespace):
     """The manoeuvre of ``simulate``'s options (usage errors for options it does not take
     and bad values)."""
+    from motorider_pin.simulation.reference import MANEUVERS
+
     for opt, takers in _MANEUVER_OPTIONS.items():
         value = getattr(args, opt)
         flag = "--" + opt.replace("_", "-")
@@ -102,6 +113,8 @@ def _check_run_options(args: argparse.Namespace) -> None:
 
 def _read_gains(flag: str, path: str) -> ControlGains:
     """A gains file (``--gains``, ``--warm``); a bad one is a one-line usage error."""
+    from motorider_pin.simulation.reference import ControlGains
+
     try:
         return ControlGains.from_file(path)
     except (OSError, ValueError, yaml.YAMLError) as exc:
@@ -124,6 +137,9 @@ def _run_gains(args: argparse.Namespace, vehicle, maneuver,
                gains: ControlGains) -> ControlGains:
     """The gains of the run: ``gains`` (``--gains``), else the shipped ones of a controlled
     manoeuvre, checked against the vehicle (usage errors)."""
+    from motorider_pin.control.gains import default_gains_path
+    from motorider_pin.simulation.reference import ControlGains
+
     if not args.gains and maneuver.controlled:
         path = default_gains_path(vehicle)
         if not path.is_file():
@@ -142,6 +158,8 @@ def _run_gains(args: argparse.Namespace, vehicle, maneuver,
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    from motorider_pin.simulation.reference import ControlGains, simulate
+
     _check_run_options(args)
     maneuver = _maneuver(args)
     try:
@@ -350,7 +368,9 @@ def _simulate_arguments(subparsers: Any, sets: str) -> None:
     sim.add_argument(
         "--maneuver",
         required=True,
-        choices=tuple(MANEUVERS),
+        choices=LazyChoices(_maneuver_names),
+        metavar="NAME",
+        help="what the rider does: %(choices)s",
     )
     sim.add_argument("--speed", type=float, default=20.0, help="forward speed [m/s]")
     sim.add_argument(

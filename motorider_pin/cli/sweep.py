@@ -3,7 +3,8 @@
 
 Registered by :mod:`motorider_pin.cli.main` (:func:`register_cli`). SIGINT and SIGTERM stop a
 sweep with one line, exit status 128 + the signal's number, the complete chunks kept. Dask,
-Zarr, xarray and tqdm are imported by the sweep's run itself, not by this module.
+Zarr, xarray and tqdm are imported by the sweep's run itself; the sweep's modules are
+imported when ``sweep`` runs (or its help is shown), not when the parser is built.
 """
 
 from __future__ import annotations
@@ -16,14 +17,7 @@ import threading
 from collections.abc import Iterator
 from typing import Any
 
-from motorider_pin.sweep.grid import METHODS, GridError, load_grid
-from motorider_pin.sweep.store import (
-    StoreAccessError,
-    StoreDamagedError,
-    SweepFailedError,
-    run_sweep,
-    verify_sweep,
-)
+from motorider_pin.cli.args import LazyChoices
 
 __all__ = ["EXIT_SIGINT", "EXIT_SIGTERM", "register_cli"]
 
@@ -57,7 +51,15 @@ def _stop_signals() -> Iterator[None]:
             signal.signal(s, handler)
 
 
+def _methods() -> tuple[str, ...]:
+    from motorider_pin.sweep.grid import METHODS
+
+    return tuple(METHODS)
+
+
 def _cmd_verify(args: argparse.Namespace) -> int:
+    from motorider_pin.sweep import GridError, StoreAccessError, StoreDamagedError, verify_sweep
+
     given = [f for f, v in (("GRID.yaml", args.grid), ("--out", args.out)) if v]
     if given:
         raise GridError(f"--verify STORE checks a store alone: drop {' and '.join(given)}")
@@ -76,6 +78,15 @@ def _cmd_verify(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    from motorider_pin.sweep import (
+        GridError,
+        StoreAccessError,
+        StoreDamagedError,
+        SweepFailedError,
+        load_grid,
+        run_sweep,
+    )
+
     if args.verify:
         return _cmd_verify(args)
     if not args.grid or not args.out:
@@ -144,7 +155,8 @@ def register_cli(subparsers: Any) -> None:
         "--chunk-size", type=int, default=None, metavar="N", help="points per task (default 32)"
     )
     p.add_argument(
-        "--method", choices=METHODS, default=None, help="exact (default) or parametric (faster)"
+        "--method", choices=LazyChoices(_methods), default=None, metavar="METHOD",
+        help="exact (default) or parametric (faster)"
     )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=_cmd_sweep)

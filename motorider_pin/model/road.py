@@ -46,7 +46,6 @@ from typing import Any
 import casadi as ca
 import numpy as np
 import yaml
-from scipy.interpolate import BPoly, PchipInterpolator, PPoly
 
 from motorider_pin.formats import did_you_mean, plain, yaml_syntax_error
 from motorider_pin.params.sets import ParameterError, _yaml_key_lines
@@ -66,6 +65,8 @@ def _pieces(station: np.ndarray, value: np.ndarray) -> tuple[np.ndarray, np.ndar
     """Local power-basis coefficients (highest first, shape (6, n - 1)) of the C2 quintic
     Hermite interpolant with PCHIP slopes (zero at the ends) and zero curvature at the
     stations."""
+    from scipy.interpolate import BPoly, PchipInterpolator, PPoly  # profiled roads only
+
     slope = PchipInterpolator(station, value).derivative()(station)
     slope[[0, -1]] = 0.0
     ends = [[v, m, 0.0] for v, m in zip(value, slope, strict=True)]
