@@ -13,7 +13,6 @@ Typical use::
 
 __version__ = "0.1.0"
 
-from motorider_pin.control.gains import ControlGains
 from motorider_pin.dynamics.reduced import CanonicalMatrices, LinearModel, ReducedDynamics
 from motorider_pin.model.vehicle import Vehicle, build_vehicle
 from motorider_pin.params import (
@@ -22,9 +21,6 @@ from motorider_pin.params import (
     available_sets,
     load_parameter_set,
 )
-from motorider_pin.simulation.maneuvers import MANEUVERS
-from motorider_pin.simulation.reference import simulate
-from motorider_pin.simulation.result import SimulationResult
 from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
 from motorider_pin.stability.turning import steady_turn, turn_eigenvalues
 
@@ -48,3 +44,30 @@ __all__ = [
     "steady_turn",
     "turn_eigenvalues",
 ]
+
+#: Loaded on first use (PEP 562): the simulation brings SciPy's integrators, the rider's
+#: muscles and the controllers, which ``motorider eigen`` and the eigen API do without.
+
+
+def __getattr__(name: str):
+    if name == "ControlGains":
+        from motorider_pin.control.gains import ControlGains
+
+        return ControlGains
+    if name == "MANEUVERS":
+        from motorider_pin.simulation.maneuvers import MANEUVERS
+
+        return MANEUVERS
+    if name == "SimulationResult":
+        from motorider_pin.simulation.result import SimulationResult
+
+        return SimulationResult
+    if name == "simulate":
+        from motorider_pin.simulation.reference import simulate
+
+        return simulate
+    raise AttributeError(f"module 'motorider_pin' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
