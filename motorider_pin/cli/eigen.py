@@ -33,7 +33,7 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import MAX_SPEEDS, parse_sets, parse_speeds
 from motorider_pin.io import write_json
-from motorider_pin.params.sets import available_sets
+from motorider_pin.params import available_sets
 from motorider_pin.stability.eigen_sweep import EigenSweep, eigen_sweep
 from motorider_pin.stability.quasi_steady import quasi_steady
 
@@ -63,7 +63,7 @@ def _finite_or_none(x: float) -> float | None:
 
 def _front_share() -> float:
     """The default gains' brake balance: the front share of the braking force [-]."""
-    from motorider_pin.simulation.reference import ControlGains
+    from motorider_pin.control.gains import ControlGains
 
     return ControlGains().speed_brake_front_share
 

@@ -43,10 +43,10 @@ from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.errors import UsageError
 from motorider_pin.formats import parse_sets, parse_speeds, plain
 from motorider_pin.io import atomic_write
-from motorider_pin.params.sets import available_sets
+from motorider_pin.params import available_sets
 
 if TYPE_CHECKING:
-    from motorider_pin.simulation.reference import ControlGains
+    from motorider_pin.control.gains import ControlGains
 
 __all__ = ["register_cli"]
 
@@ -56,7 +56,7 @@ _MANEUVER_OPTIONS = {"target_roll": ("corner", "lane_change", "brake"), "decel":
 
 
 def _maneuver_names() -> tuple[str, ...]:
-    from motorider_pin.simulation.reference import MANEUVERS
+    from motorider_pin.simulation.maneuvers import MANEUVERS
 
     return tuple(MANEUVERS)
 
@@ -64,7 +64,7 @@ def _maneuver_names() -> tuple[str, ...]:
 def _maneuver(args: argparse.Namespace):
     """The manoeuvre of ``simulate``'s options (usage errors for options it does not take
     and bad values)."""
-    from motorider_pin.simulation.reference import MANEUVERS
+    from motorider_pin.simulation.maneuvers import MANEUVERS
 
     for opt, takers in _MANEUVER_OPTIONS.items():
         value = getattr(args, opt)
@@ -113,7 +113,7 @@ def _check_run_options(args: argparse.Namespace) -> None:
 
 def _read_gains(flag: str, path: str) -> ControlGains:
     """A gains file (``--gains``, ``--warm``); a bad one is a one-line usage error."""
-    from motorider_pin.simulation.reference import ControlGains
+    from motorider_pin.control.gains import ControlGains
 
     try:
         return ControlGains.from_file(path)
@@ -138,7 +138,7 @@ def _run_gains(args: argparse.Namespace, vehicle, maneuver,
     """The gains of the run: ``gains`` (``--gains``), else the shipped ones of a controlled
     manoeuvre, checked against the vehicle (usage errors)."""
     from motorider_pin.control.gains import default_gains_path
-    from motorider_pin.simulation.reference import ControlGains
+    from motorider_pin.control.gains import ControlGains
 
     if not args.gains and maneuver.controlled:
         path = default_gains_path(vehicle)
@@ -158,7 +158,8 @@ def _run_gains(args: argparse.Namespace, vehicle, maneuver,
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from motorider_pin.simulation.reference import ControlGains, simulate
+    from motorider_pin.control.gains import ControlGains
+    from motorider_pin.simulation.reference import simulate
 
     _check_run_options(args)
     maneuver = _maneuver(args)
