@@ -137,8 +137,7 @@ def _run_gains(args: argparse.Namespace, vehicle, maneuver,
                gains: ControlGains) -> ControlGains:
     """The gains of the run: ``gains`` (``--gains``), else the shipped ones of a controlled
     manoeuvre, checked against the vehicle (usage errors)."""
-    from motorider_pin.control.gains import default_gains_path
-    from motorider_pin.control.gains import ControlGains
+    from motorider_pin.control.gains import ControlGains, default_gains_path
 
     if not args.gains and maneuver.controlled:
         path = default_gains_path(vehicle)
