@@ -106,24 +106,7 @@ def plot_eigen_sweep(
         )
     for v in sweep.critical_speeds.values():
         axes[0].axvline(v, color="0.6", lw=0.8, ls="--")
-    # Scale the real-part axes to the slow modes; fast, well-damped ones are noted, not drawn.
-    re = sweep.eigenvalues.real
-    slow = re[:, (np.abs(sweep.eigenvalues) < 60.0).any(axis=0)]
-    lo = min(float(slow.min()) if slow.size else -10.0, -1.0)
-    hi = max(float(re.max()), 1.0)
-    margin = 0.05 * (hi - lo)
-    axes[0].set_ylim(lo - margin, hi + margin)
-    axes[2].set_xlim(lo - margin, hi + margin)
-    hidden = int((re.min(axis=0) < lo - margin).sum())
-    if hidden:
-        axes[0].text(
-            0.01,
-            0.01,
-            f"{hidden} faster modes below the axis",
-            fontsize="small",
-            transform=axes[0].transAxes,
-            color="0.4",
-        )
+    _scale_real_axes(sweep, axes)
     axes[0].axhline(0.0, color="k", lw=0.8)
     axes[0].set(xlabel="speed [m/s]", ylabel="real part [1/s]", title="real part")
     axes[1].set(xlabel="speed [m/s]", ylabel="frequency [Hz]", title="damped frequency")
@@ -144,6 +127,22 @@ def plot_eigen_sweep(
     if title:
         fig.suptitle(title)
     return _save(fig, path, 120)
+
+
+def _scale_real_axes(sweep: EigenSweep, axes) -> None:
+    """Scale the real-part axes to the slow modes; fast, well-damped ones are noted, not
+    drawn."""
+    re = sweep.eigenvalues.real
+    slow = re[:, (np.abs(sweep.eigenvalues) < 60.0).any(axis=0)]
+    lo = min(float(slow.min()) if slow.size else -10.0, -1.0)
+    hi = max(float(re.max()), 1.0)
+    margin = 0.05 * (hi - lo)
+    axes[0].set_ylim(lo - margin, hi + margin)
+    axes[2].set_xlim(lo - margin, hi + margin)
+    hidden = int((re.min(axis=0) < lo - margin).sum())
+    if hidden:
+        axes[0].text(0.01, 0.01, f"{hidden} faster modes below the axis", fontsize="small",
+                     transform=axes[0].transAxes, color="0.4")
 
 
 _LINE_CYCLE = ("-", "--", "-.", ":")
