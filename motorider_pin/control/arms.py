@@ -206,7 +206,7 @@ class ArmSteering:
         cmd = self.command()
         amin = cmd.activation_dynamics.minimum_activation
         a = np.full(cmd.n_muscles, amin)
-        G, _, _, R, _, _ = cmd._muscle_terms(a, None, x, np.zeros_like(x), self.joint_gains(q))
+        G, _, _, R, _, _ = cmd.muscle_terms(a, None, x, np.zeros_like(x), self.joint_gains(q))
         return G, np.divide(G, R, out=np.zeros_like(G), where=R != 0)
 
     def capacity(self, q: np.ndarray) -> tuple[float, float]:
@@ -215,8 +215,8 @@ class ArmSteering:
         x, _ = self.joint_state(q, np.zeros_like(q))
         cmd = self.command()
         amin = cmd.activation_dynamics.minimum_activation
-        G, P, _, _, _, _ = cmd._muscle_terms(np.full(cmd.n_muscles, amin), None, x,
-                                             np.zeros_like(x), self.joint_gains(q))
+        G, P, _, _, _, _ = cmd.muscle_terms(np.full(cmd.n_muscles, amin), None, x,
+                                            np.zeros_like(x), self.joint_gains(q))
         out = []
         for lam in (-1.0 / np.max(-G), 1.0 / np.max(G)):
             out.append(float(G @ np.clip(lam * G, amin, 1.0)) + P)

@@ -24,14 +24,19 @@ The state is ``x = [a_1..a_n]`` (rigid tendon) or ``[a_1..a_n, l_M,1..l_M,n]`` [
 ``(x, demand, q, qdot)`` returning ``dx/dt`` and the delivered torque, to be placed in a
 larger ODE. ``mode="ideal_torque"`` delivers the demand exactly (no dynamics), for
 comparison.
+
+The laws of the rigid-tendon chain (:meth:`NeuralCommand.muscle_terms`,
+:func:`allocate_activations`, and the activation dynamics and muscle curves they call) take
+floats or CasADi symbols alike: the compiled closed loop
+(:mod:`motorider_pin.simulation.closed_loop`) traces these same functions into its graph.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Literal
 
+import casadi as ca
 import numpy as np
 
 from motorider_pin.rider.groups import MuscleGroup
@@ -40,6 +45,7 @@ from motorider_pin.rider.muscles import (
     elastic_fiber_velocity,
     rigid_tendon_state,
 )
+from motorider_pin.rider.symbolic import is_symbolic, ops
 
 __all__ = ["NeuralCommand", "NeuralOutput", "allocate_activations"]
 
@@ -51,40 +57,49 @@ def allocate_activations(
 
     Parameters
     ----------
-    gains : ndarray
+    gains : ndarray or sequence of CasADi symbols
         ``G_i``, torque per unit activation [N m], shape (n,).
-    target : float
+    target : float or CasADi symbol
         Required active torque [N m].
     minimum_activation : float
         ``a_min`` [-].
 
     Returns
     -------
-    ndarray
+    ndarray or CasADi column
         ``a = clip(lambda G, a_min, 1)``, shape (n,); when ``target`` is out of reach, the
         bound-saturated activations closest to it (all agonists 1, antagonists ``a_min``).
+
+    Notes
+    -----
+    The torque ``h(lambda) = G . a(lambda)`` is piecewise linear and nondecreasing, with
+    kinks at the breakpoints ``a_min / G_i`` and ``1 / G_i``: ``lambda`` interpolates between
+    the largest breakpoint with ``h <= target`` and the smallest with ``h > target``, or
+    saturates at ``+-span`` beyond them. Masks instead of a sorted search, so that the same
+    lines are a CasADi expression of symbolic gains and target (``G_i = 0`` gives
+    breakpoints at 0, where ``h`` is flat: harmless).
     """
-    G = np.asarray(gains, dtype=float)
+    symbolic = is_symbolic(target, *gains)
+    G = ca.vertcat(*gains) if symbolic else np.asarray(gains, dtype=float)
+    xp = ops(G)
     amin = float(minimum_activation)
 
-    def torque(lam: float) -> float:
-        return float(G @ np.clip(lam * G, amin, 1.0))
+    def clip(x):
+        return xp.clip(x, amin, 1.0)
 
-    nz = G[G != 0.0]
-    if nz.size == 0:
-        return np.full(G.shape, amin)
-    breaks = np.unique(np.concatenate([amin / nz, 1.0 / nz]))
-    span = float(np.max(np.abs(breaks))) + 1.0
-    lams = np.concatenate([[-span], breaks, [span]])
-    h = np.array([torque(lam) for lam in lams])
-    if target >= h[-1]:
-        return np.clip(lams[-1] * G, amin, 1.0)
-    if target <= h[0]:
-        return np.clip(lams[0] * G, amin, 1.0)
-    j = int(np.searchsorted(h, target, side="right"))  # h[j-1] <= target < h[j]
-    lo, hi = lams[j - 1], lams[j]
-    lam = lo + (target - h[j - 1]) * (hi - lo) / (h[j] - h[j - 1])
-    return np.clip(lam * G, amin, 1.0)
+    # the branches not taken divide by zero (G_i = 0; h flat beyond the breakpoints)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = xp.where(G != 0.0, 1.0 / G, 0.0)
+        breaks = xp.concatenate([amin * inv, inv])
+        span = xp.max(xp.abs(breaks)) + 1.0
+        lams = xp.concatenate([[-span], breaks, [span]])
+        h = clip(xp.outer(lams, G)) @ G  # h(lambda_k), one row per breakpoint
+        lo = xp.max(xp.where(h <= target, lams, -span))
+        hi = xp.min(xp.where(h > target, lams, span))
+        h_lo, h_hi = xp.dot(G, clip(lo * G)), xp.dot(G, clip(hi * G))
+        lam = lo + (target - h_lo) * (hi - lo) / (h_hi - h_lo)
+        lam = xp.where(target >= h[-1], span, xp.where(target <= h[0], -span, lam))
+    return clip(lam * G)
 
 
 @dataclass(frozen=True, eq=False)
@@ -192,35 +207,44 @@ class NeuralCommand:
         a = self.activation_dynamics.clamp(x[:n])
         return a, (x[n:] if self.tendon == "elastic" else None)
 
-    def _muscle_terms(
-        self, a: np.ndarray, lm: np.ndarray | None, q, qdot, weights=None
-    ) -> tuple[np.ndarray, float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Active gains G [N m], passive torque P [N m], tendon forces [N], the moment arms
-        ``R_i = r_i . w`` on the demand's coordinate [m] (``r_i`` on the group's joints
+    def muscle_terms(self, a, lm, q, qdot, weights=None) -> tuple:
+        """Active gains ``G`` [N m], passive torque ``P`` [N m], tendon forces [N], the moment
+        arms ``R_i = r_i . w`` on the demand's coordinate [m] (``r_i`` on the group's joints
         ``q`` for a multi-joint group, weighted by ``weights`` = ``dq/d(coordinate)``),
-        dl_M/dt, and the per-joint moment arms ``r`` (n, joints)."""
-        n = self.n_muscles
-        qdot_v = np.atleast_1d(np.asarray(qdot, dtype=float))
-        w = np.ones(qdot_v.size) if weights is None else np.asarray(weights, dtype=float)
-        G, Pi, F, R, vel = (np.zeros(n) for _ in range(5))
-        r = np.zeros((n, qdot_v.size))
+        ``dl_M/dt`` [m/s], and the per-joint moment arms ``r`` (n, joints) [m].
+
+        Rigid tendon (``lm`` None): the activations ``a``, ``q``, ``qdot`` and ``weights`` may
+        be CasADi symbols (a multi-joint group's as lists over its joints); the terms are then
+        lists of expressions (``r`` a list of per-joint lists) and ``P`` an expression.
+        """
+        qd = (list(qdot) if isinstance(qdot, list | tuple) else
+              [qdot] if is_symbolic(qdot) else list(np.atleast_1d(np.asarray(qdot, dtype=float))))
+        w = [1.0] * len(qd) if weights is None else list(weights)
+        qs = list(q) if isinstance(q, list | tuple) else [q]
+        symbolic = is_symbolic(*a, *qs, *qd, *w)
+        G, P, F, R, r = [], 0.0, [], [], []
+        vel = np.zeros(self.n_muscles)
         for k, act in enumerate(self.group.actuators):
-            length, r[k] = act.path.length_and_moment_arm(q)
-            R[k] = float(r[k] @ w)
+            length, rk = act.path.length_and_moment_arm(q)
+            rk = list(rk) if isinstance(rk, list | np.ndarray) else [rk]
+            R.append(sum(x * y for x, y in zip(rk, w, strict=True)))
             F0 = act.muscle.max_isometric_force
             if lm is None:
-                st = rigid_tendon_state(act.muscle, float(a[k]), length,
-                                        -float(r[k] @ qdot_v), act.curves)
+                lengthening = -sum(x * y for x, y in zip(rk, qd, strict=True))
+                st = rigid_tendon_state(act.muscle, a[k] if symbolic else float(a[k]), length,
+                                        lengthening, act.curves)
                 fv = st.force_velocity
             else:
                 vel[k], st = elastic_fiber_velocity(act.muscle, float(a[k]), float(lm[k]),
                                                     length, act.curves)
                 fv = 1.0  # quasi-static allocation gain (exact in steady state)
-            cos_a = math.cos(st.pennation_angle)
-            G[k] = R[k] * F0 * st.active_force_length * fv * cos_a
-            Pi[k] = R[k] * F0 * st.passive_force_length * cos_a
-            F[k] = st.tendon_force
-        return G, float(Pi.sum()), F, R, vel, r
+            G.append(R[k] * F0 * st.active_force_length * fv * st.cos_pennation)
+            P = P + R[k] * F0 * st.passive_force_length * st.cos_pennation
+            F.append(st.tendon_force)
+            r.append(rk)
+        if symbolic:
+            return G, P, F, R, [0.0] * len(G), r
+        return np.array(G), float(P), np.array(F), np.array(R), vel, np.array(r)
 
     def derivative(self, state: np.ndarray, demand: float, q, qdot,
                    weights=None) -> NeuralOutput:
@@ -245,7 +269,7 @@ class NeuralCommand:
         NeuralOutput
         """
         a, lm = self._split(state)
-        G, P, F, R, vel, r = self._muscle_terms(a, lm, q, qdot, weights)
+        G, P, F, R, vel, r = self.muscle_terms(a, lm, q, qdot, weights)
         amin = self.activation_dynamics.minimum_activation
         capacity = (float(G @ np.where(G < 0, 1.0, amin)) + P,
                     float(G @ np.where(G > 0, 1.0, amin)) + P)
@@ -261,5 +285,5 @@ class NeuralCommand:
         """Torque the muscles deliver at ``state`` and ``(q, qdot)`` [N m] (arguments as
         :meth:`derivative`)."""
         a, lm = self._split(state)
-        _, _, F, R, _, _ = self._muscle_terms(a, lm, q, qdot, weights)
+        _, _, F, R, _, _ = self.muscle_terms(a, lm, q, qdot, weights)
         return float(R @ F)

@@ -44,6 +44,8 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import lambertw
 
+from motorider_pin.rider.symbolic import as_real, is_symbolic, ops, select
+
 __all__ = [
     "ActivationDynamics",
     "FiberState",
@@ -58,7 +60,12 @@ __all__ = [
     "rigid_tendon_state",
 ]
 
-ArrayLike = float | np.ndarray
+ArrayLike = float | np.ndarray  # or a CasADi symbol, where a law says so
+
+
+def _array(x):
+    """A float array of a number, a CasADi symbol as it is."""
+    return x if is_symbolic(x) else np.asarray(x, dtype=float)
 
 
 # ---------------------------------------------------------------------------------------
@@ -111,25 +118,30 @@ class ActivationDynamics:
             raise ValueError("minimum_activation must be in [0, 1)")
 
     def clamp(self, value: ArrayLike) -> np.ndarray:
-        """``value`` clipped to ``[a_min, 1]``, as an array."""
-        return np.clip(np.asarray(value, dtype=float), self.minimum_activation, 1.0)
+        """``value`` clipped to ``[a_min, 1]``, as an array (a CasADi symbol stays one)."""
+        return ops(value).clip(_array(value), self.minimum_activation, 1.0)
 
-    def time_constant(self, activation: ArrayLike, excitation: ArrayLike) -> np.ndarray:
-        """The local time constant ``tau(u, a)`` [s], broadcast over the inputs."""
-        a, u = self.clamp(activation), self.clamp(excitation)
-        return np.where(
+    def _tau(self, a, u):
+        """``tau(u, a)`` [s] of clamped ``a``, ``u``."""
+        return ops(a, u).where(
             u > a,
             self.activation_time_constant * (0.5 + 1.5 * a),
             self.deactivation_time_constant / (0.5 + 1.5 * a),
         )
 
+    def time_constant(self, activation: ArrayLike, excitation: ArrayLike) -> np.ndarray:
+        """The local time constant ``tau(u, a)`` [s], broadcast over the inputs (numbers or
+        CasADi symbols)."""
+        return self._tau(self.clamp(activation), self.clamp(excitation))
+
     def derivative(self, activation: ArrayLike, excitation: ArrayLike) -> np.ndarray:
-        """``da/dt`` [1/s] for activation ``a`` and excitation ``u`` (any broadcastable shapes).
+        """``da/dt`` [1/s] for activation ``a`` and excitation ``u`` (any broadcastable shapes,
+        numbers or CasADi symbols).
 
         A pure function of its arguments: the ODE right-hand side to put in a larger state.
         """
         a, u = self.clamp(activation), self.clamp(excitation)
-        return (u - a) / self.time_constant(a, u)
+        return (u - a) / self._tau(a, u)
 
     def step(self, activation: ArrayLike, excitation: ArrayLike, dt: float) -> np.ndarray:
         """Activation after ``dt`` [s] of constant excitation, in closed form.
@@ -247,16 +259,19 @@ class Thelen2003Curves:
 
     # -- force-length ------------------------------------------------------------------
     def active_force_length(self, normalized_fiber_length: ArrayLike) -> np.ndarray:
-        """``f_L = exp(-(l - 1)^2 / gamma)`` [-] at normalised fibre length ``l``."""
-        x = np.asarray(normalized_fiber_length, dtype=float)
-        return np.exp(-((x - 1.0) ** 2) / self.active_shape)
+        """``f_L = exp(-(l - 1)^2 / gamma)`` [-] at normalised fibre length ``l`` (numbers or
+        CasADi symbols)."""
+        x = _array(normalized_fiber_length)
+        return ops(x).exp(-((x - 1.0) ** 2) / self.active_shape)
 
     def passive_force_length(self, normalized_fiber_length: ArrayLike) -> np.ndarray:
-        """``f_PE = (exp(k_PE (l - 1)/e0M) - 1)/(exp(k_PE) - 1)`` for ``l > 1``, else 0 [-]."""
-        x = np.asarray(normalized_fiber_length, dtype=float)
+        """``f_PE = (exp(k_PE (l - 1)/e0M) - 1)/(exp(k_PE) - 1)`` for ``l > 1``, else 0 [-]
+        (numbers or CasADi symbols)."""
+        x = _array(normalized_fiber_length)
+        xp = ops(x)
         k, e0 = self.passive_shape, self.passive_strain_at_one
-        stretched = np.maximum(x - 1.0, 0.0)
-        return np.expm1(k * stretched / e0) / np.expm1(k)
+        stretched = xp.maximum(x - 1.0, 0.0)
+        return xp.expm1(k * stretched / e0) / np.expm1(k)
 
     def tendon_force_length(self, tendon_strain: ArrayLike) -> np.ndarray:
         """Normalised tendon force ``f_T`` [-] at tendon strain ``l_T/l_s - 1``.
@@ -286,9 +301,9 @@ class Thelen2003Curves:
 
         Parameters
         ----------
-        normalized_fiber_velocity : float or ndarray
+        normalized_fiber_velocity : float or ndarray or CasADi symbol
             ``v_M / (v_max l_opt)`` [-], negative when shortening.
-        activation : float or ndarray
+        activation : float or ndarray or CasADi symbol
             Thelen scales the maximum velocity by ``0.25 + 0.75 a``; with
             ``v' = v / (0.25 + 0.75 a)``:
 
@@ -305,12 +320,13 @@ class Thelen2003Curves:
         iteration on that equation. :meth:`fiber_velocity` below is the inverse used for
         the elastic tendon.
         """
-        v = np.asarray(normalized_fiber_velocity, dtype=float)
-        vp = v / (0.25 + 0.75 * np.asarray(activation, dtype=float))
+        v, a = _array(normalized_fiber_velocity), _array(activation)
+        xp = ops(v, a)
+        vp = v / (0.25 + 0.75 * a)
         c = self._lengthening_c
-        short = (1.0 + vp) / (1.0 - np.minimum(vp, 0.0) / self.af)
-        long = (1.0 + c * self.flen * np.maximum(vp, 0.0)) / (1.0 + c * np.maximum(vp, 0.0))
-        return np.where(vp <= -1.0, 0.0, np.where(vp <= 0.0, short, long))
+        short = (1.0 + vp) / (1.0 - xp.minimum(vp, 0.0) / self.af)
+        long = (1.0 + c * self.flen * xp.maximum(vp, 0.0)) / (1.0 + c * xp.maximum(vp, 0.0))
+        return xp.where(vp <= -1.0, 0.0, xp.where(vp <= 0.0, short, long))
 
     def fiber_velocity(self, force_velocity: ArrayLike, activation: ArrayLike) -> np.ndarray:
         """Normalised fibre velocity [-] producing the multiplier ``force_velocity``.
@@ -411,7 +427,8 @@ def pennation_angle(muscle: MuscleParameters, fiber_length: ArrayLike) -> np.nda
 
 @dataclass(frozen=True)
 class FiberState:
-    """A muscle-tendon unit's fibre quantities and tendon force (floats).
+    """A muscle-tendon unit's fibre quantities and tendon force (floats; CasADi symbols when
+    :func:`rigid_tendon_state` is evaluated on symbols).
 
     Attributes
     ----------
@@ -431,6 +448,9 @@ class FiberState:
         ``f_V`` [-].
     tendon_force : float
         Force along the tendon ``F_T`` [N].
+    cos_pennation : float
+        ``cos(alpha)`` [-], as computed (not through ``alpha``: ``acos`` has no derivative at
+        ``alpha = 0``, an unpennated fibre's).
     """
 
     fiber_length: float
@@ -441,6 +461,7 @@ class FiberState:
     passive_force_length: float
     force_velocity: float
     tendon_force: float
+    cos_pennation: float
 
 
 def rigid_tendon_state(
@@ -463,6 +484,9 @@ def rigid_tendon_state(
         Its rate ``dl_MT/dt`` [m/s], positive lengthening.
     curves : Thelen2003Curves
 
+    Any of ``activation``, ``mtu_length``, ``mtu_velocity`` may be CasADi symbols: the state's
+    fields are then expressions, the slack case an ``if_else``.
+
     Notes
     -----
     The tendon stays at ``l_s``: the fibre's projection on the tendon is
@@ -476,20 +500,27 @@ def rigid_tendon_state(
     l_min = muscle.minimum_fiber_length(curves)
     lopt = muscle.optimal_fiber_length
     cos_min = math.sqrt(max(1.0 - (h / l_min) ** 2, 0.0))
-    if along <= l_min * cos_min:  # shorter than the shortest fibre: the unit is slack
+    m = ops(along, activation, mtu_velocity, numeric=math)
+
+    def slack() -> tuple:
         l_norm = l_min / lopt
-        return FiberState(l_min, l_norm, 0.0, math.acos(cos_min),
-                          float(curves.active_force_length(l_norm)), 0.0, 1.0, 0.0)
-    lm = math.hypot(along, h)
-    cos_a = along / lm
-    vm = mtu_velocity * cos_a
-    l_norm = lm / lopt
-    v_norm = vm / (muscle.max_contraction_velocity * lopt)
-    fl = float(curves.active_force_length(l_norm))
-    fpe = float(curves.passive_force_length(l_norm))
-    fv = float(curves.force_velocity(v_norm, activation))
-    force = muscle.max_isometric_force * (activation * fl * fv + fpe) * cos_a
-    return FiberState(lm, l_norm, v_norm, math.acos(cos_a), fl, fpe, fv, force)
+        return (l_min, l_norm, 0.0, math.acos(cos_min),
+                float(curves.active_force_length(l_norm)), 0.0, 1.0, 0.0, cos_min)
+
+    def taut() -> tuple:
+        lm = m.hypot(along, h)
+        cos_a = along / lm
+        vm = mtu_velocity * cos_a
+        l_norm = lm / lopt
+        v_norm = vm / (muscle.max_contraction_velocity * lopt)
+        fl = as_real(curves.active_force_length(l_norm))
+        fpe = as_real(curves.passive_force_length(l_norm))
+        fv = as_real(curves.force_velocity(v_norm, activation))
+        force = muscle.max_isometric_force * (activation * fl * fv + fpe) * cos_a
+        return lm, l_norm, v_norm, m.acos(cos_a), fl, fpe, fv, force, cos_a
+
+    # shorter than the shortest fibre: the unit is slack
+    return FiberState(*select(along <= l_min * cos_min, slack, taut))
 
 
 def elastic_fiber_velocity(
@@ -542,7 +573,7 @@ def elastic_fiber_velocity(
     if fiber_length <= l_min and velocity < 0.0:
         velocity, v_norm = 0.0, 0.0
     state = FiberState(lm, l_norm, v_norm, math.acos(cos_a), fl, fpe, fv,
-                       muscle.max_isometric_force * ft)
+                       muscle.max_isometric_force * ft, cos_a)
     return velocity, state
 
 

@@ -11,7 +11,8 @@ motorcycle-rider model (e.g. the elbow serving the steer).
 The length is evaluated in closed form and the moment arm ``r = -dl/dq`` analytically (the
 derivative of a geodesic's length with respect to an end point is the unit vector of its
 last straight segment), so ``r`` and ``l`` agree to rounding; the tests check it by finite
-differences.
+differences. ``length_and_moment_arm`` takes floats or CasADi symbols (the compiled closed
+loop traces it): the wrap's cases go through :func:`~motorider_pin.rider.symbolic.select`.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from motorider_pin.rider.symbolic import is_symbolic, logic_or, ops, select
 
 __all__ = ["JointCrossingPath", "MultiJointPath", "WrapCylinder", "rotate", "rotation_matrix"]
 
@@ -111,7 +114,8 @@ class JointCrossingPath:
         )
 
     def _segment(self, theta: float) -> tuple[float, float]:
-        """Segment length [m] and its derivative with respect to ``theta`` [m/rad]."""
+        """Segment length [m] and its derivative with respect to ``theta`` [m/rad] (floats
+        or CasADi symbols)."""
         n = _unit(self.axis)
         o = self.joint_center
         P = _sub(self.origin, o)
@@ -124,11 +128,11 @@ class JointCrossingPath:
             cw = _sub(self.wrap.center, o)
             c = _sub(cw, _scale(n, _dot(cw, n)))
         L, grad = _planar_geodesic(p, q, c, self.wrap.radius if self.wrap else 0.0, n)
-        length = math.hypot(L, dz)
-        return length, ((L / length) * _dot(grad, qdot) if length > 0 else 0.0)
+        length = _m(L, dz).hypot(L, dz)
+        return length, (L / _divisor(length)) * _dot(grad, qdot)
 
     def length_and_moment_arm(self, q: float) -> tuple[float, float]:
-        """``(l_MT(q) [m], r(q) [m])`` in one evaluation."""
+        """``(l_MT(q) [m], r(q) [m])`` in one evaluation (``q`` a float or a CasADi symbol)."""
         seg, dseg = self._segment(self.joint_angle(q))
         return self.fixed_length + seg, -self.gain * dseg
 
@@ -170,12 +174,14 @@ class MultiJointPath:
             raise ValueError("MultiJointPath crossings must have fixed_length 0")
 
     def length_and_moment_arm(self, x) -> tuple[float, np.ndarray]:
-        """``(l_MT(x) [m], r(x) [m/rad], shape (n_coordinates,))``."""
-        length, r = self.fixed_length, np.zeros(self.n_coordinates)
+        """``(l_MT(x) [m], r(x) [m/rad], shape (n_coordinates,))``; with CasADi symbols in
+        ``x`` (a sequence), ``r`` is a list."""
+        symbolic = is_symbolic(*x)
+        length, r = self.fixed_length, [0.0] * self.n_coordinates
         for j, c in self.crossings:
-            seg, r[j] = c.length_and_moment_arm(float(x[j]))
+            seg, r[j] = c.length_and_moment_arm(x[j] if symbolic else float(x[j]))
             length += seg
-        return length, r
+        return length, (r if symbolic else np.array(r))
 
     def mtu_length(self, x) -> float:
         """Muscle-tendon length [m] at the coordinates ``x``."""
@@ -199,6 +205,10 @@ def _scale(a: V3, k: float) -> V3:
     return (a[0] * k, a[1] * k, a[2] * k)
 
 
+def _div(a: V3, k: float) -> V3:
+    return (a[0] / k, a[1] / k, a[2] / k)
+
+
 def _dot(a: V3, b: V3) -> float:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
@@ -207,17 +217,30 @@ def _cross(a: V3, b: V3) -> V3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
+def _m(*xs):
+    """:mod:`math`, or its CasADi counterparts for symbols."""
+    return ops(*xs, numeric=math)
+
+
+def _divisor(x: float) -> float:
+    """``x`` if positive, else infinity: dividing by it gives a zero-length segment the
+    direction 0. (Not ``select(x > 0, ..., 0)``: CasADi hoists a zero branch over every
+    product it enters, and the moment arm enters the allocation's ~n^2 products.)"""
+    return select(x > 0, lambda: x, lambda: math.inf)
+
+
 def _norm(a: V3) -> float:
-    return math.sqrt(_dot(a, a))
+    return _m(*a).sqrt(_dot(a, a))
 
 
 def _unit(a: V3) -> V3:
-    return _scale(a, 1.0 / _norm(a))
+    return _div(a, _norm(a))
 
 
 def _rodrigues(n: V3, angle: float, v: V3) -> V3:
     """``v`` rotated about the unit ``n`` by ``angle``."""
-    c, s = math.cos(angle), math.sin(angle)
+    m = _m(angle)
+    c, s = m.cos(angle), m.sin(angle)
     nxv, ndv = _cross(n, v), _dot(n, v) * (1.0 - c)
     return (v[0] * c + nxv[0] * s + n[0] * ndv, v[1] * c + nxv[1] * s + n[1] * ndv,
             v[2] * c + nxv[2] * s + n[2] * ndv)
@@ -239,20 +262,27 @@ def _planar_geodesic(p: V3, q: V3, c: V3 | None, R: float, n: V3) -> tuple[float
     """
     chord = _sub(q, p)
     straight = _norm(chord)
-    straight_grad = _scale(chord, 1.0 / straight) if straight > 0 else (0.0, 0.0, 0.0)
+    straight_grad = _div(chord, _divisor(straight))
     if c is None:
         return straight, straight_grad
     a, b = _sub(p, c), _sub(q, c)
     d1, d2 = _norm(a), _norm(b)
-    if d1 <= R or d2 <= R:  # an end point inside the cylinder: no wrapping solution
+
+    def unwrapped() -> tuple:
         return straight, straight_grad
-    gamma = math.atan2(_norm(_cross(a, b)), _dot(a, b))
-    beta = gamma - math.acos(R / d1) - math.acos(R / d2)
-    if beta <= 0.0:
-        return straight, straight_grad
-    t1, t2 = math.sqrt(d1 * d1 - R * R), math.sqrt(d2 * d2 - R * R)
-    b_hat, a_hat = _scale(b, 1.0 / d2), _scale(a, 1.0 / d1)
-    u = _sub(a_hat, _scale(b_hat, _dot(a_hat, b_hat)))
-    u = _unit(u) if _norm(u) > 1e-12 else _unit(_cross(n, b_hat))
-    grad = _sub(_scale(b_hat, t2 / d2), _scale(u, R / d2))
-    return t1 + t2 + R * beta, grad
+
+    def around(beta) -> tuple:
+        t1, t2 = _m(d1).sqrt(d1 * d1 - R * R), _m(d2).sqrt(d2 * d2 - R * R)
+        b_hat, a_hat = _div(b, d2), _div(a, d1)
+        u = _sub(a_hat, _scale(b_hat, _dot(a_hat, b_hat)))
+        u = select(_norm(u) > 1e-12, lambda: _unit(u), lambda: _unit(_cross(n, b_hat)))
+        grad = _sub(_div(_scale(b_hat, t2), d2), _div(_scale(u, R), d2))
+        return t1 + t2 + R * beta, grad
+
+    def outside() -> tuple:
+        gamma = _m(*a, *b).atan2(_norm(_cross(a, b)), _dot(a, b))
+        beta = gamma - _m(d1).acos(R / d1) - _m(d2).acos(R / d2)
+        return select(beta <= 0.0, unwrapped, lambda: around(beta))
+
+    # an end point inside the cylinder: no wrapping solution
+    return select(logic_or(d1 <= R, d2 <= R), unwrapped, outside)

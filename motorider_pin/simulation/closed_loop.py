@@ -60,7 +60,6 @@ import math
 import os
 import shutil
 import sys
-from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from types import SimpleNamespace
@@ -71,16 +70,15 @@ import numpy as np
 from motorider_pin.control.arms import ArmSteering, arm_element
 from motorider_pin.control.longitudinal import SpeedController
 from motorider_pin.control.loops import LOOPS, active_loops
+from motorider_pin.control.neural import NeuralCommand, allocate_activations
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.groups import MuscleGroup, muscle_group
-from motorider_pin.rider.muscles import ActivationDynamics, Thelen2003Curves
-from motorider_pin.rider.paths import MultiJointPath
+from motorider_pin.rider.muscles import ActivationDynamics
 from motorider_pin.simulation.seat import seat_pair_map
 from motorider_pin.tyres.laws import law_load, solve_dynamic_loads
 
 __all__ = [
     "ClosedLoop",
-    "allocate_activations_sx",
     "build_closed_loop",
     "cache_dir",
     "compiler_available",
@@ -334,154 +332,6 @@ def _if(c, a, b):
     return ca.if_else(c, a, b)
 
 
-def _path_sx(path, q) -> tuple[ca.SX, ca.SX | list]:
-    """:meth:`JointCrossingPath.length_and_moment_arm` in SX: ``(l_MT [m], r [m])``; for a
-    :class:`~.rider.paths.MultiJointPath`, ``q`` a list of its coordinates and ``r`` a list
-    (one per coordinate)."""
-    if isinstance(path, MultiJointPath):
-        length, r = path.fixed_length, [0.0] * path.n_coordinates
-        for j, crossing in path.crossings:
-            seg, r[j] = _path_sx(crossing, q[j])
-            length = length + seg
-        return length, r
-    n = np.asarray(path.axis, dtype=float)
-    n = n / np.linalg.norm(n)
-    o = np.asarray(path.joint_center, dtype=float)
-    theta = path.offset + path.gain * q
-    P = np.asarray(path.origin, dtype=float) - o
-    v = np.asarray(path.insertion, dtype=float)
-    c, s = ca.cos(theta), ca.sin(theta)
-    nxv = np.cross(n, v)
-    Q = [v[i] * c + nxv[i] * s + n[i] * (n @ v) * (1 - c) for i in range(3)]
-    dz = sum((Q[i] - P[i]) * n[i] for i in range(3))
-    p = P - n * (P @ n)
-    Qn = sum(Q[i] * n[i] for i in range(3))
-    qv = [Q[i] - n[i] * Qn for i in range(3)]
-    qdot = [n[1] * qv[2] - n[2] * qv[1], n[2] * qv[0] - n[0] * qv[2], n[0] * qv[1] - n[1] * qv[0]]
-    chord = [qv[i] - p[i] for i in range(3)]
-    straight = ca.sqrt(sum(x * x for x in chord))
-    sgrad = [x / straight for x in chord]
-    L, grad = straight, sgrad
-    if path.wrap is not None:
-        R = path.wrap.radius
-        cw = np.asarray(path.wrap.center, dtype=float) - o
-        cc = cw - n * (cw @ n)
-        a = p - cc
-        b = [qv[i] - cc[i] for i in range(3)]
-        d1 = float(np.linalg.norm(a))
-        d2 = ca.sqrt(sum(x * x for x in b))
-        if d1 > R:
-            axb = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-            gamma = ca.atan2(ca.sqrt(sum(x * x for x in axb)), sum(a[i] * b[i] for i in range(3)))
-            beta = gamma - math.acos(R / d1) - ca.acos(R / d2)
-            t1, t2 = math.sqrt(d1 * d1 - R * R), ca.sqrt(d2 * d2 - R * R)
-            bh = [x / d2 for x in b]
-            ah = a / d1
-            ab = sum(ah[i] * bh[i] for i in range(3))
-            uu = [ah[i] - bh[i] * ab for i in range(3)]
-            un = ca.sqrt(sum(x * x for x in uu))
-            nb = [n[1] * bh[2] - n[2] * bh[1], n[2] * bh[0] - n[0] * bh[2],
-                  n[0] * bh[1] - n[1] * bh[0]]
-            nbn = ca.sqrt(sum(x * x for x in nb))
-            uu = [_if(un > 1e-12, uu[i] / un, nb[i] / nbn) for i in range(3)]
-            wgrad = [bh[i] * t2 / d2 - uu[i] * R / d2 for i in range(3)]
-            wrapped = ca.logic_and(d2 > R, beta > 0.0)
-            L = _if(wrapped, t1 + t2 + R * beta, straight)
-            grad = [_if(wrapped, wgrad[i], sgrad[i]) for i in range(3)]
-    length = ca.sqrt(L * L + dz * dz)
-    dseg = (L / length) * sum(grad[i] * qdot[i] for i in range(3))
-    return path.fixed_length + length, -path.gain * dseg
-
-
-def _fl(curves: Thelen2003Curves, x):
-    return ca.exp(-((x - 1.0) ** 2) / curves.active_shape)
-
-
-def _fpe(curves: Thelen2003Curves, x):
-    k, e0 = curves.passive_shape, curves.passive_strain_at_one
-    return ca.expm1(k * ca.fmax(x - 1.0, 0.0) / e0) / math.expm1(k)
-
-
-def _fv(curves: Thelen2003Curves, v, a):
-    vp = v / (0.25 + 0.75 * a)
-    c = curves._lengthening_c
-    short = (1.0 + vp) / (1.0 - ca.fmin(vp, 0.0) / curves.af)
-    lng = (1.0 + c * curves.flen * ca.fmax(vp, 0.0)) / (1.0 + c * ca.fmax(vp, 0.0))
-    return _if(vp <= -1.0, 0.0, _if(vp <= 0.0, short, lng))
-
-
-def _muscle_terms_sx(group: MuscleGroup, a: ca.SX, q, qdot, weights=None):
-    """Rigid-tendon gains ``G`` [N m], passive torque ``P`` [N m], tendon forces [N] and
-    moment arms [m], as ``NeuralCommand._muscle_terms`` (rigid tendon); a multi-joint group
-    (:attr:`MuscleGroup.joints`) takes lists ``q``, ``qdot``, ``weights`` over its joints,
-    its ``r`` then the steer-equivalent ``R_i = sum_j r_ij w_j`` and ``rj`` the per-joint
-    lists (else ``rj`` is ``r``)."""
-    G, P, Ft, r, rj = [], 0.0, [], [], []
-    for k, act in enumerate(group.actuators):
-        mus, cur = act.muscle, act.curves
-        length, rk = _path_sx(act.path, q)
-        rj.append(rk)
-        if group.joints:
-            lengthening = -sum(rk[j] * qdot[j] for j in range(len(rk)))
-            rk = sum(rk[j] * weights[j] for j in range(len(rk)))
-        else:
-            lengthening = -rk * qdot
-        F0, lopt, h = mus.max_isometric_force, mus.optimal_fiber_length, mus.pennation_height
-        l_min = mus.minimum_fiber_length(cur)
-        cos_min = math.sqrt(max(1.0 - (h / l_min) ** 2, 0.0))
-        along = length - mus.tendon_slack_length
-        slack = along <= l_min * cos_min
-        lm = ca.sqrt(along * along + h * h)
-        cos_a = along / lm
-        ln = lm / lopt
-        vn = lengthening * cos_a / (mus.max_contraction_velocity * lopt)
-        fl, fpe, fv = _fl(cur, ln), _fpe(cur, ln), _fv(cur, vn, a[k])
-        force = F0 * (a[k] * fl * fv + fpe) * cos_a
-        fl_min = float(cur.active_force_length(l_min / lopt))
-        G.append(_if(slack, rk * F0 * fl_min * cos_min, rk * F0 * fl * fv * cos_a))
-        P = P + _if(slack, 0.0, rk * F0 * fpe * cos_a)
-        Ft.append(_if(slack, 0.0, force))
-        r.append(rk)
-    return G, P, Ft, r, rj
-
-
-def allocate_activations_sx(G: Sequence, target, amin: float) -> list:
-    """:func:`~motorider_pin.control.neural.allocate_activations` as an SX expression.
-
-    ``a = clip(lambda G, a_min, 1)`` with the torque ``h(lambda) = G . a(lambda)``
-    piecewise linear and nondecreasing: ``lambda`` interpolates between the largest
-    breakpoint with ``h <= target`` and the smallest with ``h > target`` (the same pair the
-    sorted search of the Python version finds), or saturates at ``+-span``.
-    """
-
-    G = ca.vertcat(*G)
-    m = 2 * G.numel() + 2
-
-    def clip(x):
-        return ca.fmin(ca.fmax(x, amin), 1.0)
-
-    inv = ca.if_else(G != 0, 1.0 / G, ca.SX.zeros(G.shape))  # no breakpoints for G = 0
-    breaks = ca.vertcat(amin * inv, inv)
-    span = ca.mmax(ca.fabs(breaks)) + 1.0
-    lams = ca.vertcat(-span, breaks, span)
-    h = ca.mtimes(clip(ca.mtimes(lams, G.T)), G)  # h(lambda_k), one row per breakpoint
-    lo = ca.mmax(ca.if_else(h <= target, lams, -span * ca.SX.ones(m)))
-    hi = ca.mmin(ca.if_else(h > target, lams, span * ca.SX.ones(m)))
-    h_lo, h_hi = ca.dot(G, clip(lo * G)), ca.dot(G, clip(hi * G))
-    lam = lo + (target - h_lo) * (hi - lo) / (h_hi - h_lo)
-    lam = _if(target >= h[m - 1], span, _if(target <= h[0], -span, lam))
-    a = clip(lam * G)
-    return [a[i] for i in range(G.numel())]
-
-
-def _activation_rate(ad: ActivationDynamics, a, u):
-    amin = ad.minimum_activation
-    a, u = ca.fmin(ca.fmax(a, amin), 1.0), ca.fmin(ca.fmax(u, amin), 1.0)
-    tau = _if(u > a, ad.activation_time_constant * (0.5 + 1.5 * a),
-              ad.deactivation_time_constant / (0.5 + 1.5 * a))
-    return (u - a) / tau
-
-
 # ----------------------------------------------------------------------- the controller
 @dataclass(frozen=True)
 class _Channel:
@@ -613,9 +463,9 @@ def controller_sx(rd, loops: list[_Loop], maneuver, gains, speed: float, t, q, v
                 qe, ve, w = q[idx[ch.coordinate]], v[idx[ch.coordinate]], None
             a = [ca.fmin(ca.fmax(x[i], amin), 1.0) for i in range(nm)]
             if lp.muscle:
-                G, P, Ft, r, rj = _muscle_terms_sx(ch.group, a, qe, ve, w)
-                u_ex = allocate_activations_sx(G, demand - P, amin)
-                m_dots += [_activation_rate(ad, a[i], u_ex[i]) for i in range(nm)]
+                G, P, Ft, r, _, rj = NeuralCommand(ch.group).muscle_terms(a, None, qe, ve, w)
+                u_ex = ca.vertsplit(allocate_activations(G, demand - P, amin))
+                m_dots += [ad.derivative(a[i], u_ex[i]) for i in range(nm)]
                 torque = sum(r[i] * Ft[i] for i in range(nm))
             else:
                 u_ex = a
