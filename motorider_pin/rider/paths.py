@@ -116,10 +116,11 @@ class JointCrossingPath:
     def _segment(self, theta: float) -> tuple[float, float]:
         """Segment length [m] and its derivative with respect to ``theta`` [m/rad] (floats
         or CasADi symbols)."""
+        m = ops(theta, numeric=math)  # the constants below stay floats
         n = _unit(self.axis)
         o = self.joint_center
         P = _sub(self.origin, o)
-        Q = _rodrigues(n, theta, self.insertion)
+        Q = _rodrigues(n, theta, self.insertion, m)
         dz = _dot(_sub(Q, P), n)  # constant: a rotation about n keeps axial components
         p, q = _sub(P, _scale(n, _dot(P, n))), _sub(Q, _scale(n, _dot(Q, n)))
         qdot = _cross(n, q)  # velocity of the child point per unit theta
@@ -127,8 +128,8 @@ class JointCrossingPath:
         if self.wrap is not None:
             cw = _sub(self.wrap.center, o)
             c = _sub(cw, _scale(n, _dot(cw, n)))
-        L, grad = _planar_geodesic(p, q, c, self.wrap.radius if self.wrap else 0.0, n)
-        length = _m(L, dz).hypot(L, dz)
+        L, grad = _planar_geodesic(p, q, c, self.wrap.radius if self.wrap else 0.0, n, m)
+        length = m.hypot(L, dz)
         return length, (L / _divisor(length)) * _dot(grad, qdot)
 
     def length_and_moment_arm(self, q: float) -> tuple[float, float]:
@@ -217,11 +218,6 @@ def _cross(a: V3, b: V3) -> V3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _m(*xs):
-    """:mod:`math`, or its CasADi counterparts for symbols."""
-    return ops(*xs, numeric=math)
-
-
 def _divisor(x: float) -> float:
     """``x`` if positive, else infinity: dividing by it gives a zero-length segment the
     direction 0. (Not ``select(x > 0, ..., 0)``: CasADi hoists a zero branch over every
@@ -229,24 +225,25 @@ def _divisor(x: float) -> float:
     return select(x > 0, lambda: x, lambda: math.inf)
 
 
-def _norm(a: V3) -> float:
-    return _m(*a).sqrt(_dot(a, a))
+# ``m`` below: math, or its CasADi counterparts for a symbolic joint angle (symbolic.ops)
+def _norm(a: V3, m=math) -> float:
+    return m.sqrt(_dot(a, a))
 
 
-def _unit(a: V3) -> V3:
-    return _div(a, _norm(a))
+def _unit(a: V3, m=math) -> V3:
+    return _div(a, _norm(a, m))
 
 
-def _rodrigues(n: V3, angle: float, v: V3) -> V3:
+def _rodrigues(n: V3, angle: float, v: V3, m=math) -> V3:
     """``v`` rotated about the unit ``n`` by ``angle``."""
-    m = _m(angle)
     c, s = m.cos(angle), m.sin(angle)
     nxv, ndv = _cross(n, v), _dot(n, v) * (1.0 - c)
     return (v[0] * c + nxv[0] * s + n[0] * ndv, v[1] * c + nxv[1] * s + n[1] * ndv,
             v[2] * c + nxv[2] * s + n[2] * ndv)
 
 
-def _planar_geodesic(p: V3, q: V3, c: V3 | None, R: float, n: V3) -> tuple[float, V3]:
+def _planar_geodesic(p: V3, q: V3, c: V3 | None, R: float, n: V3,
+                     m=math) -> tuple[float, V3]:
     """Shortest planar path from ``p`` to ``q`` around the wrap circle, and ``dL/dq``.
 
     All vectors are relative to the joint centre and lie in the plane normal to the axis;
@@ -261,27 +258,27 @@ def _planar_geodesic(p: V3, q: V3, c: V3 | None, R: float, n: V3) -> tuple[float
     a kink; ``u = n x b_hat`` then picks one side).
     """
     chord = _sub(q, p)
-    straight = _norm(chord)
+    straight = _norm(chord, m)
     straight_grad = _div(chord, _divisor(straight))
     if c is None:
         return straight, straight_grad
-    a, b = _sub(p, c), _sub(q, c)
-    d1, d2 = _norm(a), _norm(b)
+    a, b = _sub(p, c), _sub(q, c)  # p and c are fixed in the parent: a, d1 are floats
+    d1, d2 = _norm(a), _norm(b, m)
 
     def unwrapped() -> tuple:
         return straight, straight_grad
 
     def around(beta) -> tuple:
-        t1, t2 = _m(d1).sqrt(d1 * d1 - R * R), _m(d2).sqrt(d2 * d2 - R * R)
+        t1, t2 = math.sqrt(d1 * d1 - R * R), m.sqrt(d2 * d2 - R * R)
         b_hat, a_hat = _div(b, d2), _div(a, d1)
         u = _sub(a_hat, _scale(b_hat, _dot(a_hat, b_hat)))
-        u = select(_norm(u) > 1e-12, lambda: _unit(u), lambda: _unit(_cross(n, b_hat)))
+        u = select(_norm(u, m) > 1e-12, lambda: _unit(u, m), lambda: _unit(_cross(n, b_hat), m))
         grad = _sub(_div(_scale(b_hat, t2), d2), _div(_scale(u, R), d2))
         return t1 + t2 + R * beta, grad
 
     def outside() -> tuple:
-        gamma = _m(*a, *b).atan2(_norm(_cross(a, b)), _dot(a, b))
-        beta = gamma - _m(d1).acos(R / d1) - _m(d2).acos(R / d2)
+        gamma = m.atan2(_norm(_cross(a, b), m), _dot(a, b))
+        beta = gamma - math.acos(R / d1) - m.acos(R / d2)
         return select(beta <= 0.0, unwrapped, lambda: around(beta))
 
     # an end point inside the cylinder: no wrapping solution

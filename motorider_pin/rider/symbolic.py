@@ -32,6 +32,8 @@ _SYMBOLS = (ca.SX, ca.MX)
 
 def is_symbolic(*xs: Any) -> bool:
     """Whether any argument is a CasADi symbolic expression (SX or MX)."""
+    if len(xs) == 1:  # the common case, without a generator: every law on floats asks
+        return isinstance(xs[0], _SYMBOLS)
     return any(isinstance(x, _SYMBOLS) for x in xs)
 
 
