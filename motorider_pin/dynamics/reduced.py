@@ -302,7 +302,7 @@ class ReducedDynamics:
         #: Longitudinal slip and force (option ``tyre_slip: combined``; :attr:`slip`).
         self.slip = veh.tyre != "rigid" and veh.tyre_slip == "combined"
         self.tyres = self._laws(veh) if veh.tyre != "rigid" else {}
-        self._build_sx()
+        self._build_graphs()
 
     def _laws(self, veh: Vehicle, P: list | None = None) -> dict:
         """The vehicle's tyre laws, or with coefficients from the parameter input ``P``."""
@@ -325,7 +325,7 @@ class ReducedDynamics:
         return [per * k + at for k in range(len(self.vehicle.contacts))]
 
     # ------------------------------------------------------------------ symbolic pieces
-    def _build_sx(self) -> None:
+    def _build_graphs(self) -> None:
         veh, twin, n, par = self.vehicle, self.twin, self.vehicle.nv, self.parameters
         q, v = ca.SX.sym("q", n), ca.SX.sym("v", n)
         P, pn = ([twin.parameters], ["p"]) if self._np else ([], [])
@@ -425,7 +425,7 @@ class ReducedDynamics:
             "h", [q, v, *P], [twin.nonlinear_effects(q, v)], ["q", "v", *pn], ["h"]
         )
         if veh.vp.aero:
-            aero = self._aero_sx(q, v, P[0] if P else None)
+            aero = self._aero_forces(q, v, P[0] if P else None)
             g["f_aero"] = ca.Function("aero", [q, v, *P], [aero], ["q", "v", *pn], ["tau"])
 
     def _surface_rows(self, q, v, R, centre, v_centre, omega, wc, surface, holonomic,
@@ -629,13 +629,13 @@ class ReducedDynamics:
         return q, u, tau, F, P, ins, names
 
     def _aero(self, q, vfull, P: list):
-        """Aerodynamic generalised forces [N m, N] (:meth:`_aero_sx`): zero without an
+        """Aerodynamic generalised forces [N m, N] (:meth:`_aero_forces`): zero without an
         ``aero`` group."""
         if "f_aero" not in self._graphs:
             return ca.DM.zeros(self.vehicle.nv)
         return self._graphs["f_aero"](q, vfull, *P)
 
-    def _aero_sx(self, q, v, par_symbols):
+    def _aero_forces(self, q, v, par_symbols):
         """The aerodynamic wrench on the rear frame as generalised forces (SX).
 
         Drag ``-1/2 rho C_D A |v| v``, lift ``1/2 rho C_L A |v|^2`` (up) and the pitching
