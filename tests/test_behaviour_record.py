@@ -3,10 +3,14 @@
 ``tests/data/behaviour_record.npz`` was written by ``analysis/behaviour_record.py --write``
 on main before the package was moved into stage folders (every shipped set x rider x tyre:
 tracked eigenvalues and mode names at 1-60 m/s; every manoeuvre for 2 s with every rider x
-tyre of the seed motorcycle). The check recomputes entries through the public API and
-compares them: eigenvalues to 1e-12 and runs to 1e-9, relative to each entry's magnitude,
-names exactly. The whole record is checked by the script (about 200 CPU s); this test checks
-a cross-section of it.
+tyre of the seed motorcycle). The rigid rider's runs on the Python reference loop
+(``run/rigid/rigid/*/python``) were re-recorded once, when each rider law came to be written
+once for floats and CasADi: the allocation and paths now round as the compiled graph does,
+which moved those runs by at most 1.3e-11 in q and 5.8e-8 N m in tau (8e-9 of the corner's
+torque; the straight run's tau is round-off, 4e-12 N m). The check recomputes entries
+through the public API and compares them: eigenvalues to 1e-12 and runs to 1e-9, relative
+to each entry's magnitude, names exactly. The whole record is checked by the script (about
+200 CPU s); this test checks a cross-section of it.
 """
 
 from __future__ import annotations
