@@ -181,21 +181,10 @@ def branch_styles(labels: Sequence[str]) -> dict[str, tuple[str, object]]:
     return out
 
 
-def plot_run(run, path: str | Path | None = None, title: str = "", ax=None) -> Figure:
-    """Time histories like the seed paper's Fig. 8-10: steer torque [N m] and angle [deg],
-    roll angle [deg] and rate [deg/s], rider lateral motion [m] and knee (hip) motion [deg];
-    then the forward speed and its reference [m/s] when the reference changes (braking,
-    accelerating), each wheel's contact forces (normal, longitudinal, lateral) [N] and, on a
-    road profile, the road's height under each wheel [m].
-
-    ``run`` is a :class:`motorider_pin.simulation.result.Run`; panels for coordinates the model
-    lacks are
-    left out. ``path``: written atomically, format from the suffix; ``ax``: a sequence of at
-    least as many axes as panels (a new figure by default, two panels a row). Returns the
-    figure.
-    """
+def _run_panels(run) -> list[tuple[str, list[tuple[str, np.ndarray | None]]]]:
+    """The panels of :func:`plot_run`: ``(y label, [(series label, values)])``, values in
+    the label's units (N m, deg, deg/s, m, m/s, N), None where the run lacks the signal."""
     names = list(run.q_names)
-    t = run.t
     deg = np.degrees
     panels = [
         (
@@ -247,6 +236,23 @@ def plot_run(run, path: str | Path | None = None, title: str = "", ax=None) -> F
     if road.get("profile") or road.get("random"):  # a road surface under the wheels
         panels.append(("road height under the wheel [m]",
                        [(e, sig.get(f"{e}_contact_z")) for e in ends]))
+    return panels
+
+
+def plot_run(run, path: str | Path | None = None, title: str = "", ax=None) -> Figure:
+    """Time histories like the seed paper's Fig. 8-10: steer torque [N m] and angle [deg],
+    roll angle [deg] and rate [deg/s], rider lateral motion [m] and knee (hip) motion [deg];
+    then the forward speed and its reference [m/s] when the reference changes (braking,
+    accelerating), each wheel's contact forces (normal, longitudinal, lateral) [N] and, on a
+    road profile, the road's height under each wheel [m].
+
+    ``run`` is a :class:`motorider_pin.simulation.result.Run`; panels for coordinates the model
+    lacks are left out. ``path``: written atomically, format from the suffix; ``ax``: a sequence
+    of at least as many axes as panels (a new figure by default, two panels a row). Returns the
+    figure.
+    """
+    panels = _run_panels(run)
+    t = run.t
     nrow = (len(panels) + 1) // 2
     fig, axes = _axes(ax, len(panels), figsize=(12, 2.8 * nrow), grid=(nrow, 2))
     for panel, (ylabel, series) in zip(axes, panels, strict=False):
@@ -410,16 +416,38 @@ def plot_mode_shapes(
         If a label is not in the sweep or ``speed`` is not finite (nothing is written).
     """
     shapes = mode_shapes(sweep, speed, labels)
+    fig, axes, legend_axes = _mode_shape_grid(shapes)
+    coords = next(iter(shapes.values())).coordinates
+    # Up to ten coordinates: one colour each, the same in every panel; more: by rank in a panel.
+    fixed = {c: f"C{i}" for i, c in enumerate(coords)} if len(coords) <= 10 else None
+    for ax, lax, shape in zip(axes, legend_axes, shapes.values(), strict=False):
+        handles = _draw_phasors(ax, shape, fixed)
+        _phasor_panel(ax, shape)
+        lax.legend(handles=handles, loc="upper center", fontsize="x-small", ncol=2, frameon=False)
+    for ax in axes[len(shapes) :]:
+        ax.set_visible(False)
+    v = next(iter(shapes.values())).speed
+    fig.suptitle(
+        (title + "\n" if title else "")
+        + f"mode shapes at {v:g} m/s: coordinate amplitudes relative to the largest "
+        "(angles [rad], translations [m])",
+        fontsize="medium",
+    )
+    _save(fig, path, 120)
+    return shapes
+
+
+def _mode_shape_grid(shapes: Mapping[str, ModeShape]) -> tuple[Figure, list, list]:
+    """``(figure, polar axes, legend axes)``: up to four compass panels a row, each with a row
+    of bare axes under it holding its legend (so the layout engine makes room for it)."""
     n = len(shapes)
     ncol = min(n, 4)
     nrow = (n + ncol - 1) // ncol
-    # Each panel row: the compass plots, then a row of bare axes holding their legends (so
-    # the layout engine makes room for them).
     rows = max(
         (len(s.amplitudes) - (np.abs(s.amplitudes) < MINOR_AMPLITUDE).sum())
         for s in shapes.values()
     )
-    legend_height = 0.45 + 0.16 * ((min(rows, 16) + 2) // 2)
+    legend_height = 0.45 + 0.16 * ((min(rows, 16) + 2) // 2)  # [in]: two names a line
     fig = Figure(figsize=(4.2 * ncol, (4.3 + legend_height) * nrow), layout="constrained")
     grid = fig.add_gridspec(2 * nrow, ncol, height_ratios=[4.0, legend_height] * nrow)
     axes = np.array(
@@ -433,67 +461,63 @@ def plot_mode_shapes(
     )
     for lax in legend_axes.ravel():
         lax.set_axis_off()
-    coords = next(iter(shapes.values())).coordinates
-    # Up to ten coordinates: one colour each, the same in every panel; more: by rank in a panel.
-    fixed = {c: f"C{i}" for i, c in enumerate(coords)} if len(coords) <= 10 else None
+    return fig, list(axes.ravel()), list(legend_axes.ravel())
+
+
+def _draw_phasors(ax, shape: ModeShape, fixed: Mapping[str, str] | None) -> list[Line2D]:
+    """Draw one arrow per coordinate (length its modulus, angle its phase [rad]), largest
+    first; return the legend handles: the major coordinates named, the minor ones counted."""
     ranked = matplotlib.colormaps["tab20"].colors
-    for ax, lax, shape in zip(axes.ravel(), legend_axes.ravel(), shapes.values(), strict=False):
-        handles = []
-        order = np.argsort(-np.abs(shape.amplitudes), kind="stable")
-        for rank, i in enumerate(order):
-            a, name = shape.amplitudes[i], shape.coordinates[i]
-            major = abs(a) >= MINOR_AMPLITUDE
-            colour = ranked[rank % len(ranked)] if fixed is None else fixed[name]
-            colour = colour if major else "0.7"
-            ax.annotate(
-                "",
-                xy=(float(np.angle(a)), float(abs(a))),
-                xytext=(0.0, 0.0),
-                arrowprops={
-                    "arrowstyle": "-|>",
-                    "color": colour,
-                    "lw": 1.8 if major else 0.8,
-                    "shrinkA": 0,
-                    "shrinkB": 0,
-                },
-            )
-            if major:
-                handles.append(
-                    Line2D(
-                        [],
-                        [],
-                        color=colour,
-                        lw=1.8,
-                        label=f"{name} {abs(a):.2f} ∠{round(np.degrees(np.angle(a))) + 0:+d}°",
-                    )
-                )
-        minor = len(order) - len(handles)
-        if minor:
-            handles.append(
-                Line2D([], [], color="0.7", lw=0.8, label=f"{minor} below {MINOR_AMPLITUDE:g}")
-            )
-        ax.set_ylim(0.0, 1.05)
-        ax.set_yticks([0.25, 0.5, 0.75, 1.0])
-        ax.set_yticklabels([])
-        ax.grid(True, alpha=0.3)
-        lam = shape.eigenvalue
-        freq = abs(lam.imag) / (2 * np.pi)
-        head = f"{shape.label}: λ = {lam.real:.3g}" + (
-            f" ± {abs(lam.imag):.3g}j 1/s, {freq:.3g} Hz" if freq > 0 else " 1/s"
+    handles = []
+    order = np.argsort(-np.abs(shape.amplitudes), kind="stable")
+    for rank, i in enumerate(order):
+        a, name = shape.amplitudes[i], shape.coordinates[i]
+        major = abs(a) >= MINOR_AMPLITUDE
+        colour = ranked[rank % len(ranked)] if fixed is None else fixed[name]
+        colour = colour if major else "0.7"
+        ax.annotate(
+            "",
+            xy=(float(np.angle(a)), float(abs(a))),
+            xytext=(0.0, 0.0),
+            arrowprops={
+                "arrowstyle": "-|>",
+                "color": colour,
+                "lw": 1.8 if major else 0.8,
+                "shrinkA": 0,
+                "shrinkB": 0,
+            },
         )
-        ax.set_title(head, fontsize="medium", pad=12)
-        lax.legend(handles=handles, loc="upper center", fontsize="x-small", ncol=2, frameon=False)
-    for ax in axes.ravel()[n:]:
-        ax.set_visible(False)
-    v = next(iter(shapes.values())).speed
-    fig.suptitle(
-        (title + "\n" if title else "")
-        + f"mode shapes at {v:g} m/s: coordinate amplitudes relative to the largest "
-        "(angles [rad], translations [m])",
-        fontsize="medium",
+        if major:
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    color=colour,
+                    lw=1.8,
+                    label=f"{name} {abs(a):.2f} ∠{round(np.degrees(np.angle(a))) + 0:+d}°",
+                )
+            )
+    minor = len(order) - len(handles)
+    if minor:
+        handles.append(
+            Line2D([], [], color="0.7", lw=0.8, label=f"{minor} below {MINOR_AMPLITUDE:g}")
+        )
+    return handles
+
+
+def _phasor_panel(ax, shape: ModeShape) -> None:
+    """Radial scale 0 to 1.05 (unlabelled rings), grid, and the mode's eigenvalue [1/s] and
+    damped frequency [Hz] as the panel's title."""
+    ax.set_ylim(0.0, 1.05)
+    ax.set_yticks([0.25, 0.5, 0.75, 1.0])
+    ax.set_yticklabels([])
+    ax.grid(True, alpha=0.3)
+    lam = shape.eigenvalue
+    freq = abs(lam.imag) / (2 * np.pi)
+    head = f"{shape.label}: λ = {lam.real:.3g}" + (
+        f" ± {abs(lam.imag):.3g}j 1/s, {freq:.3g} Hz" if freq > 0 else " 1/s"
     )
-    _save(fig, path, 120)
-    return shapes
+    ax.set_title(head, fontsize="medium", pad=12)
 
 
 # ---------------------------------------------------------------------------- comparison
@@ -578,6 +602,33 @@ def plot_fidelity_comparison(
         If there is no sweep or more than six, no labels, or a label is in none of the
         sweeps (nothing is written).
     """
+    labels = _comparison_labels_checked(sweeps, labels)
+    colours = {lab: c for lab, (c, _) in branch_styles(labels).items()}
+    fig, axes = _axes(ax, 2, figsize=(13, 4.8))
+    data: dict[str, dict[str, np.ndarray]] = {}
+    missing: list[str] = []
+    for (model, sweep), ls in zip(sweeps.items(), _LINESTYLES, strict=False):
+        data[model] = {}
+        for label in labels:
+            cols = [j for j, lab in enumerate(sweep.labels) if lab == label]
+            if not cols:
+                missing.append(f"{label} ({model})")
+                continue
+            data[model][label] = sweep.eigenvalues[:, cols]
+            _draw_branches(axes, sweep, label, data[model][label], colours[label], ls)
+    _comparison_legends(fig, sweeps, labels, colours, missing)
+    _comparison_axes(axes, data)
+    if title:
+        fig.suptitle(title)
+    _save(fig, path, 120)
+    return data
+
+
+def _comparison_labels_checked(
+    sweeps: Mapping[str, EigenSweep], labels: Sequence[str]
+) -> list[str]:
+    """The labels as a list, after checking there are one to six sweeps, some labels, and
+    each label in at least one sweep (ValueError otherwise)."""
     if not sweeps:
         raise ValueError("no sweeps to compare")
     if len(sweeps) > len(_LINESTYLES):
@@ -592,41 +643,41 @@ def plot_fidelity_comparison(
             f"no mode labelled {', '.join(repr(u) for u in nowhere)} in any of "
             f"{', '.join(sweeps)} (labels: {known})"
         )
-    colours = {lab: c for lab, (c, _) in branch_styles(labels).items()}
-    fig, axes = _axes(ax, 2, figsize=(13, 4.8))
-    data: dict[str, dict[str, np.ndarray]] = {}
-    missing: list[str] = []
-    for (model, sweep), ls in zip(sweeps.items(), _LINESTYLES, strict=False):
-        data[model] = {}
-        for label in labels:
-            cols = [j for j, lab in enumerate(sweep.labels) if lab == label]
-            if not cols:
-                missing.append(f"{label} ({model})")
-                continue
-            lam = sweep.eigenvalues[:, cols]
-            data[model][label] = lam
-            for c in range(lam.shape[1]):
-                axes[0].plot(sweep.speeds, lam[:, c].real, ls=ls, lw=1.6, color=colours[label])
-                axes[1].plot(
-                    sweep.speeds,
-                    np.abs(lam[:, c].imag) / (2 * np.pi),
-                    ls=ls,
-                    lw=1.6,
-                    color=colours[label],
-                )
-            # Every stability crossing of the mode: a marker on the zero line.
-            for c in sweep.stability_crossings:
-                if c["mode"] == label:
-                    axes[0].plot(
-                        c["speed"],
-                        0.0,
-                        marker="^" if c["to"] == "unstable" else "v",
-                        color=colours[label],
-                        ms=7,
-                        mec="k",
-                        mew=0.5,
-                        zorder=5,
-                    )
+    return labels
+
+
+def _draw_branches(axes, sweep: EigenSweep, label: str, lam: np.ndarray, colour, ls) -> None:
+    """Draw one model's columns ``lam`` [1/s] of a mode against speed [m/s]: real part
+    [1/s] on ``axes[0]``, damped frequency [Hz] on ``axes[1]``, and its stability crossings
+    as markers on the zero line (triangle up: becomes unstable, down: becomes stable)."""
+    for c in range(lam.shape[1]):
+        axes[0].plot(sweep.speeds, lam[:, c].real, ls=ls, lw=1.6, color=colour)
+        axes[1].plot(
+            sweep.speeds, np.abs(lam[:, c].imag) / (2 * np.pi), ls=ls, lw=1.6, color=colour
+        )
+    for crossing in sweep.stability_crossings:
+        if crossing["mode"] == label:
+            axes[0].plot(
+                crossing["speed"],
+                0.0,
+                marker="^" if crossing["to"] == "unstable" else "v",
+                color=colour,
+                ms=7,
+                mec="k",
+                mew=0.5,
+                zorder=5,
+            )
+
+
+def _comparison_legends(
+    fig: Figure,
+    sweeps: Mapping[str, EigenSweep],
+    labels: Sequence[str],
+    colours: Mapping[str, str],
+    missing: Sequence[str],
+) -> None:
+    """Legends of the modes (colour) and models (line style) beside the panels, and the
+    modes absent from a model named below them."""
     mode_handles = [Line2D([], [], color=colours[lab], lw=2, label=lab) for lab in labels]
     model_handles = [
         Line2D([], [], color="0.3", ls=ls, lw=1.6, label=model)
@@ -645,11 +696,16 @@ def plot_fidelity_comparison(
         # Below the panels, a few per line, so that long lists stay readable.
         lines = [", ".join(missing[k : k + 4]) for k in range(0, len(missing), 4)]
         fig.supxlabel("absent: " + "\n".join(lines), fontsize="x-small", color="0.4")
+
+
+def _comparison_axes(axes, data: Mapping[str, Mapping[str, np.ndarray]]) -> None:
+    """Axis limits, zero line, labels and grids of the real part [1/s] and damped frequency
+    [Hz] panels; the real parts scaled to the slow modes (below -60 1/s cut off)."""
     # Real parts: scaled to the slow modes (as in plot_eigen_sweep); the crossings matter.
     drawn = [lam for model in data.values() for lam in model.values()]
     if drawn:
-        re = np.concatenate([lam.real.ravel() for lam in drawn])
-        lo, hi = max(float(re.min()), -60.0), max(float(re.max()), 1.0)
+        real = np.concatenate([lam.real.ravel() for lam in drawn])
+        lo, hi = max(float(real.min()), -60.0), max(float(real.max()), 1.0)
         margin = 0.05 * (hi - lo)
         axes[0].set_ylim(min(lo, -1.0) - margin, hi + margin)
     axes[0].axhline(0.0, color="k", lw=0.8)
@@ -657,7 +713,3 @@ def plot_fidelity_comparison(
     axes[1].set(xlabel="speed [m/s]", ylabel="frequency [Hz]", title="damped frequency")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    if title:
-        fig.suptitle(title)
-    _save(fig, path, 120)
-    return data
