@@ -342,7 +342,6 @@ def mode_motion(
     vehicle rolls forward at ``speed``. Fast modes are slowed down (``time_scale``) so each
     period lasts at least 2/3 s of playback; the forward motion is slowed with them.
     """
-    veh = rd.vehicle
     if not np.isfinite(speed):
         raise VizInputError(f"speed {speed} m/s is not finite")
     if not (np.isfinite(amplitude) and 0.0 < amplitude <= np.deg2rad(45.0)):
@@ -350,6 +349,31 @@ def mode_motion(
     if int(periods) < 1:
         raise VizInputError(f"periods {periods} must be at least 1")
     lam, vec = _pick_mode(rd, label, float(speed))
+    shape = _scaled_shape(rd, vec, amplitude, f"mode '{label}' at {speed:g} m/s")
+    shape, times, tau, time_scale, lin = _mode_timeline(lam, shape, periods)
+    q = _rolling_frames(rd, speed, tau, lin)
+    if not np.all(np.isfinite(q)):
+        raise VizInputError(
+            f"mode '{label}': the contact constraints have no solution at this amplitude"
+        )
+    return ModeMotion(
+        label=label,
+        speed=float(speed),
+        eigenvalue=lam,
+        shape=shape,
+        coordinates=tuple(rd.vehicle.q_names[i] for i in rd.lin_q),
+        amplitude=float(amplitude),
+        times=times,
+        time_scale=float(time_scale),
+        q=q,
+    )
+
+
+def _scaled_shape(rd, vec: np.ndarray, amplitude: float, what: str) -> np.ndarray:
+    """The eigenvector's linearised coordinates [rad or m], scaled so that the largest
+    revolute (angle) entry is real and positive with modulus ``amplitude`` [rad]; all
+    coordinates count when none is an angle."""
+    veh = rd.vehicle
     nl = len(rd.lin_q)
     shape = np.asarray(vec[:nl], dtype=complex)
     model = veh.model
@@ -361,9 +385,15 @@ def mode_motion(
     k_max = angles[int(np.argmax(np.abs(shape[angles])))]
     pivot = shape[k_max]
     if abs(pivot) == 0.0:
-        raise VizInputError(f"mode '{label}' at {speed:g} m/s has no coordinate motion")
-    shape = shape * (amplitude / abs(pivot)) * (abs(pivot) / pivot)
+        raise VizInputError(f"{what} has no coordinate motion")
+    return shape * (amplitude / abs(pivot)) * (abs(pivot) / pivot)
 
+
+def _mode_timeline(lam: complex, shape: np.ndarray, periods: int):
+    """``(shape, times, tau, time_scale, lin)``: playback times [s], physical times ``tau``
+    [s] (playback slowed by ``time_scale`` for fast modes), and the linearised coordinates
+    [rad or m] at them, envelope scaled out (see :func:`mode_motion`); ``shape`` conjugated
+    when ``lam`` is the root with negative imaginary part."""
     if _oscillates(lam):
         omega = abs(lam.imag)
         period = 2 * np.pi / omega
@@ -383,12 +413,20 @@ def mode_motion(
         tau = times
         envelope = 0.5 * (1.0 - np.cos(2 * np.pi * times / REAL_MODE_CYCLE))
         lin = np.real(shape)[None, :] * envelope[:, None]
+    return shape, times, tau, time_scale, lin
 
+
+def _rolling_frames(rd, speed: float, tau: np.ndarray, lin: np.ndarray) -> np.ndarray:
+    """Configurations [m, rad] at physical times ``tau`` [s]: straight running at ``speed``
+    [m/s] (cyclic coordinates advancing at their rates) plus ``lin`` on the linearised
+    coordinates, the dependent ones solving the contact constraints frame by frame."""
+    veh = rd.vehicle
     # Straight-running rates of every coordinate at the reference configuration.
     q_ref, u_ref = rd.configuration(np.zeros(len(rd.states)), speed)
     v_ref = np.asarray(rd.udot(q=q_ref, u=u_ref, tau=np.zeros(veh.nv))["v"]).ravel()
     cyclic = veh.indices(veh.cyclic_coordinates)
 
+    n = len(tau)
     q = np.tile(q_ref, (n, 1))
     q[:, cyclic] += tau[:, None] * v_ref[cyclic][None, :]
     q[:, rd.lin_q] += lin
@@ -396,21 +434,7 @@ def mode_motion(
     for k in range(n):
         guess = np.asarray(rd.dependent(guess, q[k])).ravel()
         q[k, rd.dep_q] = guess
-    if not np.all(np.isfinite(q)):
-        raise VizInputError(
-            f"mode '{label}': the contact constraints have no solution at this amplitude"
-        )
-    return ModeMotion(
-        label=label,
-        speed=float(speed),
-        eigenvalue=lam,
-        shape=shape,
-        coordinates=tuple(veh.q_names[i] for i in rd.lin_q),
-        amplitude=float(amplitude),
-        times=times,
-        time_scale=float(time_scale),
-        q=q,
-    )
+    return q
 
 
 def animate_mode(
