@@ -503,47 +503,15 @@ def scene_html(
         camera, and the animation's frame count and duration.
     """
     _import_meshcat()
-    from pinocchio.visualize import MeshcatVisualizer
-
     if animation is not None:
         q = animation.q[0]
     q = pin.neutral(model) if q is None else np.asarray(q, dtype=float)
     if q.shape != (model.nq,):
         raise ValueError(f"q has shape {q.shape}, the model needs ({model.nq},)")
-    box = _world_aabb(model, geometry, q)
-    lo, hi = box if box is not None else (np.array([-0.5, -0.5, 0.0]), np.array([0.5, 0.5, 1.0]))
-    camera = Camera.framing(lo, hi)
-    track_lo, track_hi = lo.copy(), hi.copy()
-    follow: list[np.ndarray] = []
-    if animation is not None:
-        for qk in animation.q:
-            b = _world_aabb(model, geometry, qk)
-            if b is None:
-                continue
-            track_lo, track_hi = np.minimum(track_lo, b[0]), np.maximum(track_hi, b[1])
-            follow.append(0.5 * (b[0] + b[1]))
-    margin = max(2.0, 1.5 * float(np.max(hi - lo)))
-    ground_lo = np.minimum(track_lo, 0.0) - margin
-    ground_hi = np.maximum(track_hi, 0.0) + margin
-
+    camera, ground_lo, ground_hi, follow = _framing(model, geometry, q, animation)
     with _viewer() as vis:
-        viz = MeshcatVisualizer(model, None, geometry)
-        viz.initViewer(viewer=vis)
-        viz.loadViewerModel(rootNodeName=ROOT)
-        viz.display(q)
-        if not model_visible:
-            vis[f"{ROOT}/visuals"].set_property("visible", False)
-        vis["/Grid"].set_property("visible", False)
-        vis["/Axes"].set_property("visible", False)
-        if road is not None and road.has_surface:
-            _road_surface(vis, ground_lo, ground_hi, road)
-        else:
-            _ground(vis, ground_lo, ground_hi)
-        _set_camera(vis, camera)
-        _lights(vis, camera)
-        nodes = [
-            viz.getViewerNodeName(obj, pin.GeometryType.VISUAL) for obj in geometry.geometryObjects
-        ]
+        nodes = _draw_scene(vis, model, geometry, q, model_visible, camera, road,
+                            (ground_lo, ground_hi))
         info: dict[str, Any] = {
             "generator": "motorider_pin.viz",
             "title": title,
@@ -563,6 +531,64 @@ def scene_html(
         html = vis.static_html()
     info.update(manifest or {})
     return _finish(html, title, info)
+
+
+def _framing(
+    model: pin.Model,
+    geometry: pin.GeometryModel,
+    q: np.ndarray,
+    animation: SceneAnimation | None,
+) -> tuple[Camera, np.ndarray, np.ndarray, list[np.ndarray]]:
+    """``(camera, ground_lo, ground_hi, follow)``: the camera framing the model at ``q``, the
+    ground rectangle's corners [m] (the whole track with a margin of at least 2 m), and the
+    centre [m] of the model's box at each animation frame that has visuals."""
+    box = _world_aabb(model, geometry, q)
+    lo, hi = box if box is not None else (np.array([-0.5, -0.5, 0.0]), np.array([0.5, 0.5, 1.0]))
+    camera = Camera.framing(lo, hi)
+    track_lo, track_hi = lo.copy(), hi.copy()
+    follow: list[np.ndarray] = []
+    if animation is not None:
+        for qk in animation.q:
+            b = _world_aabb(model, geometry, qk)
+            if b is None:
+                continue
+            track_lo, track_hi = np.minimum(track_lo, b[0]), np.maximum(track_hi, b[1])
+            follow.append(0.5 * (b[0] + b[1]))
+    margin = max(2.0, 1.5 * float(np.max(hi - lo)))
+    ground_lo = np.minimum(track_lo, 0.0) - margin
+    ground_hi = np.maximum(track_hi, 0.0) + margin
+    return camera, ground_lo, ground_hi, follow
+
+
+def _draw_scene(
+    vis: Any,
+    model: pin.Model,
+    geometry: pin.GeometryModel,
+    q: np.ndarray,
+    model_visible: bool,
+    camera: Camera,
+    road: Road | None,
+    ground: tuple[np.ndarray, np.ndarray],
+) -> list[str]:
+    """Send the model at ``q``, the ground over ``ground`` (corners [m]; the road surface
+    when it has one), the camera and the lights to ``vis``; return the visuals' node paths."""
+    from pinocchio.visualize import MeshcatVisualizer
+
+    viz = MeshcatVisualizer(model, None, geometry)
+    viz.initViewer(viewer=vis)
+    viz.loadViewerModel(rootNodeName=ROOT)
+    viz.display(q)
+    if not model_visible:
+        vis[f"{ROOT}/visuals"].set_property("visible", False)
+    vis["/Grid"].set_property("visible", False)
+    vis["/Axes"].set_property("visible", False)
+    if road is not None and road.has_surface:
+        _road_surface(vis, *ground, road)
+    else:
+        _ground(vis, *ground)
+    _set_camera(vis, camera)
+    _lights(vis, camera)
+    return [viz.getViewerNodeName(obj, pin.GeometryType.VISUAL) for obj in geometry.geometryObjects]
 
 
 def _bake(
