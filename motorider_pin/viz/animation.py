@@ -370,9 +370,8 @@ def mode_motion(
 
 
 def _scaled_shape(rd, vec: np.ndarray, amplitude: float, what: str) -> np.ndarray:
-    """The eigenvector's linearised coordinates [rad or m], scaled so that the largest
-    revolute (angle) entry is real and positive with modulus ``amplitude`` [rad]; all
-    coordinates count when none is an angle."""
+    """The linearised part of ``vec`` [rad, m], its largest angle real and ``amplitude`` [rad]."""
+    # With no revolute coordinate among them, the largest of all is the pivot.
     veh = rd.vehicle
     nl = len(rd.lin_q)
     shape = np.asarray(vec[:nl], dtype=complex)
@@ -390,10 +389,8 @@ def _scaled_shape(rd, vec: np.ndarray, amplitude: float, what: str) -> np.ndarra
 
 
 def _mode_timeline(lam: complex, shape: np.ndarray, periods: int):
-    """``(shape, times, tau, time_scale, lin)``: playback times [s], physical times ``tau``
-    [s] (playback slowed by ``time_scale`` for fast modes), and the linearised coordinates
-    [rad or m] at them, envelope scaled out (see :func:`mode_motion`); ``shape`` conjugated
-    when ``lam`` is the root with negative imaginary part."""
+    """``(shape, playback times [s], physical times [s], time scale, coordinates [rad, m])``."""
+    # The envelope is scaled out (see mode_motion); fast modes are slowed by time_scale.
     if _oscillates(lam):
         omega = abs(lam.imag)
         period = 2 * np.pi / omega
@@ -417,9 +414,7 @@ def _mode_timeline(lam: complex, shape: np.ndarray, periods: int):
 
 
 def _rolling_frames(rd, speed: float, tau: np.ndarray, lin: np.ndarray) -> np.ndarray:
-    """Configurations [m, rad] at physical times ``tau`` [s]: straight running at ``speed``
-    [m/s] (cyclic coordinates advancing at their rates) plus ``lin`` on the linearised
-    coordinates, the dependent ones solving the contact constraints frame by frame."""
+    """Configurations [m, rad]: straight running at ``speed`` [m/s] plus ``lin``, contacts met."""
     veh = rd.vehicle
     # Straight-running rates of every coordinate at the reference configuration.
     q_ref, u_ref = rd.configuration(np.zeros(len(rd.states)), speed)

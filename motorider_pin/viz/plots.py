@@ -182,8 +182,7 @@ def branch_styles(labels: Sequence[str]) -> dict[str, tuple[str, object]]:
 
 
 def _run_panels(run) -> list[tuple[str, list[tuple[str, np.ndarray | None]]]]:
-    """The panels of :func:`plot_run`: ``(y label, [(series label, values)])``, values in
-    the label's units (N m, deg, deg/s, m, m/s, N), None where the run lacks the signal."""
+    """plot_run's panels: ``(y label, [(label, values or None)])`` in N m, deg, deg/s, m, m/s, N."""
     names = list(run.q_names)
     deg = np.degrees
     panels = [
@@ -438,8 +437,8 @@ def plot_mode_shapes(
 
 
 def _mode_shape_grid(shapes: Mapping[str, ModeShape]) -> tuple[Figure, list, list]:
-    """``(figure, polar axes, legend axes)``: up to four compass panels a row, each with a row
-    of bare axes under it holding its legend (so the layout engine makes room for it)."""
+    """``(figure, polar axes, legend axes)``: four compass panels a row, legend axes under each."""
+    # The legends sit in bare axes of their own, so that the layout engine makes room for them.
     n = len(shapes)
     ncol = min(n, 4)
     nrow = (n + ncol - 1) // ncol
@@ -465,8 +464,7 @@ def _mode_shape_grid(shapes: Mapping[str, ModeShape]) -> tuple[Figure, list, lis
 
 
 def _draw_phasors(ax, shape: ModeShape, fixed: Mapping[str, str] | None) -> list[Line2D]:
-    """Draw one arrow per coordinate (length its modulus, angle its phase [rad]), largest
-    first; return the legend handles: the major coordinates named, the minor ones counted."""
+    """Draw an arrow per coordinate (modulus, phase [rad]); return the legend handles."""
     ranked = matplotlib.colormaps["tab20"].colors
     handles = []
     order = np.argsort(-np.abs(shape.amplitudes), kind="stable")
@@ -506,8 +504,7 @@ def _draw_phasors(ax, shape: ModeShape, fixed: Mapping[str, str] | None) -> list
 
 
 def _phasor_panel(ax, shape: ModeShape) -> None:
-    """Radial scale 0 to 1.05 (unlabelled rings), grid, and the mode's eigenvalue [1/s] and
-    damped frequency [Hz] as the panel's title."""
+    """Unlabelled rings up to 1.05, grid; title: eigenvalue [1/s] and damped frequency [Hz]."""
     ax.set_ylim(0.0, 1.05)
     ax.set_yticks([0.25, 0.5, 0.75, 1.0])
     ax.set_yticklabels([])
@@ -627,8 +624,7 @@ def plot_fidelity_comparison(
 def _comparison_labels_checked(
     sweeps: Mapping[str, EigenSweep], labels: Sequence[str]
 ) -> list[str]:
-    """The labels as a list, after checking there are one to six sweeps, some labels, and
-    each label in at least one sweep (ValueError otherwise)."""
+    """The labels as a list; ValueError unless 1-6 sweeps, some labels, each in some sweep."""
     if not sweeps:
         raise ValueError("no sweeps to compare")
     if len(sweeps) > len(_LINESTYLES):
@@ -647,9 +643,7 @@ def _comparison_labels_checked(
 
 
 def _draw_branches(axes, sweep: EigenSweep, label: str, lam: np.ndarray, colour, ls) -> None:
-    """Draw one model's columns ``lam`` [1/s] of a mode against speed [m/s]: real part
-    [1/s] on ``axes[0]``, damped frequency [Hz] on ``axes[1]``, and its stability crossings
-    as markers on the zero line (triangle up: becomes unstable, down: becomes stable)."""
+    """Draw a mode's real part [1/s], frequency [Hz] and crossings against speed [m/s]."""
     for c in range(lam.shape[1]):
         axes[0].plot(sweep.speeds, lam[:, c].real, ls=ls, lw=1.6, color=colour)
         axes[1].plot(
@@ -676,8 +670,7 @@ def _comparison_legends(
     colours: Mapping[str, str],
     missing: Sequence[str],
 ) -> None:
-    """Legends of the modes (colour) and models (line style) beside the panels, and the
-    modes absent from a model named below them."""
+    """Legends of the modes (colour) and models (line style); the absent modes named below."""
     mode_handles = [Line2D([], [], color=colours[lab], lw=2, label=lab) for lab in labels]
     model_handles = [
         Line2D([], [], color="0.3", ls=ls, lw=1.6, label=model)
@@ -699,8 +692,7 @@ def _comparison_legends(
 
 
 def _comparison_axes(axes, data: Mapping[str, Mapping[str, np.ndarray]]) -> None:
-    """Axis limits, zero line, labels and grids of the real part [1/s] and damped frequency
-    [Hz] panels; the real parts scaled to the slow modes (below -60 1/s cut off)."""
+    """Limits (real parts above -60 1/s), zero line, labels [1/s, Hz, m/s] and grids."""
     # Real parts: scaled to the slow modes (as in plot_eigen_sweep); the crossings matter.
     drawn = [lam for model in data.values() for lam in model.values()]
     if drawn:

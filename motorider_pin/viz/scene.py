@@ -539,9 +539,8 @@ def _framing(
     q: np.ndarray,
     animation: SceneAnimation | None,
 ) -> tuple[Camera, np.ndarray, np.ndarray, list[np.ndarray]]:
-    """``(camera, ground_lo, ground_hi, follow)``: the camera framing the model at ``q``, the
-    ground rectangle's corners [m] (the whole track with a margin of at least 2 m), and the
-    centre [m] of the model's box at each animation frame that has visuals."""
+    """``(camera, ground corners [m], centres [m] of the model's box per animation frame)``."""
+    # The ground covers the whole track with a margin of at least 2 m.
     box = _world_aabb(model, geometry, q)
     lo, hi = box if box is not None else (np.array([-0.5, -0.5, 0.0]), np.array([0.5, 0.5, 1.0]))
     camera = Camera.framing(lo, hi)
@@ -570,8 +569,7 @@ def _draw_scene(
     road: Road | None,
     ground: tuple[np.ndarray, np.ndarray],
 ) -> list[str]:
-    """Send the model at ``q``, the ground over ``ground`` (corners [m]; the road surface
-    when it has one), the camera and the lights to ``vis``; return the visuals' node paths."""
+    """Send the model at ``q``, ground (corners [m]), camera and lights; return the node paths."""
     from pinocchio.visualize import MeshcatVisualizer
 
     viz = MeshcatVisualizer(model, None, geometry)
