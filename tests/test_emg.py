@@ -52,7 +52,10 @@ def test_envelope_recovers_a_known_modulation(rng):
 
 def test_mvc_normalisation(rng):
     _, emg, _ = _synthetic(rng)
-    u = emg_to_excitation(emg, FS)
+    with pytest.raises(ValueError, match="MVC value of every muscle"):
+        emg_to_excitation(emg, FS)  # no MVC: an error unless the own maximum is asked for
+    with pytest.warns(UserWarning, match="own maximum"):
+        u = emg_to_excitation(emg, FS, normalise="recording_max")
     np.testing.assert_array_equal(u.max(axis=0), [1.0, 1.0])  # own maximum maps to 1
     assert u.min() >= 0.0
     est = envelope(emg, FS)
@@ -78,7 +81,11 @@ def _rows(t: np.ndarray, emg: np.ndarray) -> list[str]:
 def test_read_csv_and_interpolate(tmp_path, rng):
     t, emg, _ = _synthetic(rng, 2.0)
     path = _write(tmp_path / "ride.csv", "time,biceps_r,triceps_r", _rows(t, emg))
-    rec = read_emg_csv(path, mvc={"triceps_r": 1.0})
+    with pytest.raises(ValueError, match=r"ride\.csv: no MVC value for biceps_r \("):
+        read_emg_csv(path, mvc={"triceps_r": 1.0})  # every channel needs its MVC
+    with pytest.warns(UserWarning, match="biceps_r divided by their own maximum") as seen:
+        rec = read_emg_csv(path, mvc={"triceps_r": 1.0}, normalise="recording_max")
+    assert len(seen) == 1  # one warning, naming the channels
     assert rec.muscles == ("biceps_r", "triceps_r")
     assert rec.excitation.shape == (t.size, 2)
     assert rec.sample_rate == pytest.approx(FS, rel=1e-6)
@@ -152,7 +159,9 @@ def test_csv_file_level_errors(tmp_path):
     flat = _write(tmp_path / "flat.csv", "time,a",
                   [f"{k / 1000:.6f},0.0" for k in range(200)])
     with pytest.raises(ValueError, match=r"column 2 \('a'\): MVC value 0 must be > 0"):
-        read_emg_csv(flat)
+        read_emg_csv(flat, normalise="recording_max")
+    with pytest.raises(ValueError, match=r"normalisation 'max'"):
+        read_emg_csv(flat, normalise="max")
     ok = _write(tmp_path / "ok.csv", "time,a,b", _good())
     with pytest.raises(ValueError, match="not in the file: c"):
         read_emg_csv(ok, mvc={"c": 1.0})

@@ -389,8 +389,11 @@ def test_recorded_emg_drives_the_rider_open_loop(tmp_path, capsys, rng):
         out = tmp_path / f"run_{side}.npz"
         code = main(["simulate", "seed-motorcycle", "--rider", "rigid", "--maneuver",
                      "pelvis_disturbance", "--speed", "20", "--duration", "0.8",
-                     "--emg", str(emg), "--out", str(out)])
-        assert code == 0, capsys.readouterr().err
+                     "--emg", str(emg), "--emg-normalise", "recording-max", "--out", str(out)])
+        err = capsys.readouterr().err
+        assert code == 0, err
+        # Normalised by the recording's own maxima: said once, in one line.
+        assert err.count("warning: --emg:") == 1 and "own maximum" in err
         with np.load(out) as run:
             torque = run["signal_steer_delivered"]
             assert run["signal_steer_excitation_max"].max() == pytest.approx(1.0)
@@ -560,3 +563,48 @@ def test_corner_with_linear_tyres_holds_41_deg(rider):
     roll = run.q[:, veh.index("roll")]
     tail = run.t >= 6.0  # the overshoot (to 50-57 deg) and its return are over by then
     assert np.abs(roll[tail] - target).max() < math.radians(1.0)
+
+
+def _emg_run(tmp_path, capsys, columns, *extra):
+    from motorider_pin.rider.groups import muscle_group
+
+    names = muscle_group("steer").muscle_names if columns is None else columns
+    emg = tmp_path / "emg.csv"
+    t = np.arange(0.0, 1.0, 1e-3)
+    rows = [f"{ti:.4f}," + ",".join(f"{np.sin(50 * ti + k):.6f}" for k in range(len(names)))
+            for ti in t]
+    emg.write_text("time," + ",".join(names) + "\n" + "\n".join(rows) + "\n")
+    args = ["simulate", "seed-motorcycle", "--rider", "rigid", "--maneuver", "straight",
+            "--speed", "20", "--duration", "0.2", "--emg", str(emg), *extra,
+            "--out", str(tmp_path / "run.npz")]
+    code = main(args)
+    return code, capsys.readouterr().err, names
+
+
+def test_emg_without_mvc_is_refused_naming_the_channels(tmp_path, capsys):
+    code, err, names = _emg_run(tmp_path, capsys, None)
+    assert code == 2 and err.count("\n") == 1 and "no MVC value for" in err
+    assert all(n in err for n in names) and not (tmp_path / "run.npz").exists()
+    mvc = [a for n in names for a in ("--emg-mvc", f"{n}=1.0")]
+    code, err, _ = _emg_run(tmp_path, capsys, None, *mvc)  # every channel's MVC: it runs
+    assert code == 0 and "warning" not in err, err
+
+
+def test_emg_that_records_part_of_a_group_is_refused(tmp_path, capsys):
+    from motorider_pin.rider.groups import muscle_group
+
+    names = muscle_group("steer").muscle_names
+    code, err, _ = _emg_run(tmp_path, capsys, names[:3], "--emg-normalise", "recording-max")
+    assert code == 2 and err.count("\n") == 1, err
+    assert "only partly recorded (3 of" in err and all(n in err for n in names[3:])
+    code, err, _ = _emg_run(tmp_path, capsys, ["deltoid_r"], "--emg-normalise", "recording-max")
+    assert code == 2 and "no muscle of the model's groups: deltoid_r" in err, err
+
+
+def test_emg_options_need_a_recording(capsys, tmp_path):
+    for extra in (["--emg-mvc", "BIClong_r=1"], ["--emg-normalise", "recording-max"]):
+        code = main(["simulate", "seed-motorcycle", "--rider", "rigid", "--maneuver", "straight",
+                     "--speed", "20", "--duration", "0.2", *extra,
+                     "--out", str(tmp_path / "run.npz")])
+        err = capsys.readouterr().err
+        assert code == 2 and err.count("\n") == 1 and "give --emg" in err, err

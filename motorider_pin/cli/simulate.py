@@ -121,16 +121,28 @@ def _read_gains(flag: str, path: str) -> ControlGains:
         raise UsageError(f"{flag} {path}: {exc}".splitlines()[0]) from None
 
 
-def _read_emg(path: str | None):
-    """``--emg``: the recorded EMG (None without it)."""
-    if not path:
-        return None
+def _read_emg(args: argparse.Namespace):
+    """``--emg`` with ``--emg-mvc`` and ``--emg-normalise``: the recorded EMG (None without
+    it), with the warning lines to print once the run has accepted it (a normalisation by
+    the recording's own maxima)."""
+    if not args.emg:
+        if args.emg_mvc or args.emg_normalise != "mvc":
+            flag = "--emg-mvc" if args.emg_mvc else "--emg-normalise"
+            raise UsageError(f"{flag}: applies to a recorded EMG; give --emg EMG.csv")
+        return None, []
+    import warnings
+
     from motorider_pin.rider.emg import read_emg_csv
 
+    mvc = parse_sets(args.emg_mvc, "--emg-mvc")
     try:
-        return read_emg_csv(path)
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            emg = read_emg_csv(args.emg, mvc=mvc, normalise=args.emg_normalise.replace("-", "_"))
     except (OSError, ValueError) as exc:
         raise UsageError(f"--emg: {exc}".splitlines()[0]) from None
+    # Said once the recording is known to fit the model (an unfit one is the only line).
+    return emg, [f"warning: --emg: {w.message}".splitlines()[0] for w in seen]
 
 
 def _run_gains(args: argparse.Namespace, vehicle, maneuver,
@@ -167,7 +179,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise UsageError(f"--speed: {exc}") from None
     gains = _read_gains("--gains", args.gains) if args.gains else ControlGains()
-    emg = _read_emg(args.emg)
+    emg, emg_warnings = _read_emg(args)
     vehicle = build_from_args(args, road_from_args(args))
     tyre_speeds(vehicle, "--speed", args.speed, args.speed)
     if maneuver.seat_force is not None and vehicle.vp.rider is None:
@@ -177,10 +189,17 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     rd = ReducedDynamics(vehicle)
     # A gain schedule: the gains of the set speed (the speed controller holds it).
     _, note = maneuver.stop(args.speed, args.duration)
-    run = simulate(
-        rd, maneuver, args.speed, args.duration, gains=gains.at(args.speed),
-        neural=not args.ideal_torque, emg=emg, jit=args.jit,
-    )
+    from motorider_pin.rider.emg import EMGCoverageError
+
+    try:
+        run = simulate(
+            rd, maneuver, args.speed, args.duration, gains=gains.at(args.speed),
+            neural=not args.ideal_torque, emg=emg, jit=args.jit,
+        )
+    except EMGCoverageError as exc:  # found before the run starts
+        raise UsageError(f"--emg: {exc}") from None
+    for line in emg_warnings:
+        print(line, file=sys.stderr)
     run.save(args.out)
     written = [args.out]
     if args.plot:
@@ -390,7 +409,24 @@ def _simulate_arguments(subparsers: Any, sets: str) -> None:
     sim.add_argument(
         "--emg",
         metavar="EMG.csv",
-        help="recorded EMG (time + one column per muscle) driving the groups it covers open-loop",
+        help="recorded EMG (time + one column per muscle) driving the groups it covers "
+        "open-loop; each group recorded whole, each channel with its MVC (--emg-mvc)",
+    )
+    sim.add_argument(
+        "--emg-mvc",
+        action="append",
+        default=[],
+        metavar="MUSCLE=VALUE",
+        help="a channel's envelope at maximum voluntary contraction, in the file's EMG units "
+        "(repeatable; every channel needs one unless --emg-normalise recording-max)",
+    )
+    sim.add_argument(
+        "--emg-normalise",
+        choices=("mvc", "recording-max"),
+        default="mvc",
+        help="mvc (default): divide each channel by its --emg-mvc value; recording-max: "
+        "channels without one by their own maximum in the recording (a resting channel "
+        "then reaches 1; said in a warning)",
     )
     sim.add_argument(
         "--ideal-torque",

@@ -9,8 +9,10 @@ dynamics (:class:`~motorider_pin.rider.muscles.ActivationDynamics`):
    artefact and high-frequency noise;
 2. full-wave rectification ``|x|``;
 3. low-pass envelope (default 6 Hz Butterworth, zero phase);
-4. normalisation by the maximum voluntary contraction (MVC) value of each muscle (given,
-   in the envelope's units, or the recording's own maximum), clipped to ``[0, 1]``.
+4. normalisation by the maximum voluntary contraction (MVC) value of each muscle, in the
+   envelope's units, clipped to ``[0, 1]``. A recording needs an MVC for every channel;
+   dividing a channel by its own maximum in the recording (``normalise="recording_max"``)
+   must be asked for by name and warns once, since it makes a resting channel reach 1.
 
 :func:`read_emg_csv` reads a recording (header ``time`` then one column per muscle; time in
 s, strictly increasing, uniformly sampled) and returns an :class:`EMGRecording` with an
@@ -22,6 +24,7 @@ from __future__ import annotations
 
 import csv
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,6 +33,8 @@ import numpy as np
 from scipy import signal
 
 __all__ = [
+    "NORMALISATIONS",
+    "EMGCoverageError",
     "EMGFilterParameters",
     "EMGRecording",
     "band_pass",
@@ -39,6 +44,9 @@ __all__ = [
     "read_emg_csv",
 ]
 
+#: How a recording's envelopes are normalised: by the MVC values given for every channel, or
+#: (asked for by name) each channel by its own maximum in this recording.
+NORMALISATIONS = ("mvc", "recording_max")
 #: Allowed relative deviation of any sampling interval from the median interval.
 SAMPLING_TOLERANCE = 0.01
 
@@ -150,6 +158,7 @@ def emg_to_excitation(
     sample_rate: float,
     mvc: Sequence[float] | np.ndarray | None = None,
     params: EMGFilterParameters | None = None,
+    normalise: str = "mvc",
 ) -> np.ndarray:
     """Excitation in ``[0, 1]`` from raw EMG: envelope divided by the MVC value, clipped.
 
@@ -161,20 +170,36 @@ def emg_to_excitation(
         [Hz].
     mvc : sequence of float, optional
         Envelope value at maximum voluntary contraction for each muscle, in the envelope's
-        units (those of ``emg``); default: each muscle's maximum envelope in this recording
-        (which then maps to exactly 1).
+        units (those of ``emg``); required unless ``normalise="recording_max"``.
     params : EMGFilterParameters, optional
+    normalise : {"mvc", "recording_max"}
+        ``"recording_max"`` without ``mvc``: each muscle divided by its own maximum envelope
+        in this recording (which then maps to exactly 1), with a warning.
 
     Returns
     -------
     ndarray
         Excitation, same shape as ``emg``.
     """
+    if normalise not in NORMALISATIONS:
+        raise ValueError(f"EMG normalisation {normalise!r}: expected one of "
+                         f"{', '.join(NORMALISATIONS)}")
+    if mvc is None and normalise == "mvc":
+        raise ValueError("EMG normalisation: give the MVC value of every muscle, or "
+                         "normalise by each muscle's own maximum by name: recording_max")
     env = envelope(emg, sample_rate, params)
+    if mvc is None:
+        warnings.warn("EMG normalised by each muscle's own maximum in this recording (no MVC "
+                      "given): a resting muscle reaches 1", stacklevel=2)
     ref = np.max(env, axis=0) if mvc is None else np.asarray(mvc, dtype=float)
     if np.any(~np.isfinite(ref)) or np.any(ref <= 0):
         raise ValueError("EMG normalisation: MVC values must be finite and > 0")
     return np.clip(env / ref, 0.0, 1.0)
+
+
+class EMGCoverageError(ValueError):
+    """A recording whose columns do not match the model's muscle groups: a column that is
+    no muscle of the model, or a group of which only some muscles are recorded."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -220,6 +245,24 @@ class EMGRecording:
         """Same as :meth:`excitation_at`."""
         return self.excitation_at(t)
 
+    def check_covers(self, groups: Mapping[str, Sequence[str]]) -> None:
+        """Raise :class:`EMGCoverageError` unless every column is a muscle of one of the
+        ``groups`` (name -> its muscles) and each group is recorded whole or not at all: a
+        group driven open-loop needs every muscle's excitation, and a partly recorded group
+        would otherwise be left to its controller without a word."""
+        known = {m for muscles in groups.values() for m in muscles}
+        stray = [m for m in self.muscles if m not in known]
+        if stray:
+            raise EMGCoverageError(f"{self.source}: columns that are no muscle of the model's "
+                                   f"groups: {', '.join(stray)}")
+        for group, muscles in groups.items():
+            missing = [m for m in muscles if m not in self.muscles]
+            if missing and len(missing) < len(muscles):
+                raise EMGCoverageError(
+                    f"{self.source}: muscle group '{group}' only partly recorded "
+                    f"({len(muscles) - len(missing)} of {len(muscles)}); missing: "
+                    f"{', '.join(missing)}")
+
     def column(self, muscle: str) -> np.ndarray:
         """The excitation of one muscle, shape (n_samples,); ``KeyError`` lists the names."""
         if muscle not in self.muscles:
@@ -231,6 +274,7 @@ def read_emg_csv(
     path: str | Path,
     params: EMGFilterParameters | None = None,
     mvc: Mapping[str, float] | None = None,
+    normalise: str = "mvc",
 ) -> EMGRecording:
     """Read a recorded EMG CSV and compute the excitations.
 
@@ -242,8 +286,11 @@ def read_emg_csv(
         EMG in any unit. Blank lines are skipped.
     params : EMGFilterParameters, optional
     mvc : mapping of str to float, optional
-        MVC envelope value per muscle name (units of the file); muscles not listed are
-        normalised by their own maximum in this recording.
+        MVC envelope value per muscle name (units of the file's EMG).
+    normalise : {"mvc", "recording_max"}
+        ``"mvc"`` (the default): every channel needs its MVC value in ``mvc``.
+        ``"recording_max"``: channels without one are divided by their own maximum envelope
+        in this recording, with one warning naming them (a resting channel then reaches 1).
 
     Returns
     -------
@@ -256,8 +303,12 @@ def read_emg_csv(
         file or header, first column not ``time``, no or duplicate muscle columns, a wrong
         number of cells, a non-numeric cell, NaN or infinite values, time not strictly
         increasing, non-uniform sampling, too few samples for the filters, a sampling rate
-        whose Nyquist frequency is below the band-pass edge, an MVC for an unknown muscle.
+        whose Nyquist frequency is below the band-pass edge, an MVC for an unknown muscle,
+        a channel without an MVC value (unless ``normalise="recording_max"``).
     """
+    if normalise not in NORMALISATIONS:
+        raise ValueError(f"EMG normalisation {normalise!r}: expected one of "
+                         f"{', '.join(NORMALISATIONS)}")
     params = params or EMGFilterParameters()
     path = Path(path)
     name = str(path)
@@ -271,6 +322,11 @@ def read_emg_csv(
     unknown = sorted(set(mvc or {}) - set(muscles))
     if unknown:
         raise ValueError(f"{name}: MVC given for muscles not in the file: {', '.join(unknown)}")
+    own = [m for m in muscles if m not in (mvc or {})]
+    if own and normalise == "mvc":
+        raise ValueError(f"{name}: no MVC value for {', '.join(own)} (give every channel's "
+                         "MVC, or normalise by each channel's own maximum in this recording "
+                         "by name: recording_max)")
     env = envelope(data[:, 1:], sample_rate, params)
     ref = np.max(env, axis=0)
     for k, m in enumerate(muscles):
@@ -280,6 +336,9 @@ def read_emg_csv(
         k = int(np.flatnonzero(~(ref > 0))[0])
         raise ValueError(f"{name}: column {k + 2} ('{muscles[k]}'): MVC value {ref[k]:g} must "
                          "be > 0 (a flat channel has no envelope)")
+    if own:
+        warnings.warn(f"{name}: {', '.join(own)} divided by their own maximum in this "
+                      "recording (no MVC given): a resting channel reaches 1", stacklevel=2)
     excitation = np.clip(env / ref, 0.0, 1.0)
     return EMGRecording(time, tuple(muscles), excitation, float(sample_rate), ref, name)
 

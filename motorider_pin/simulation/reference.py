@@ -174,6 +174,9 @@ class _PythonLoop:
         self.arms, self.arm_dir = steer_actuators(rd, neural)
         self.emg = emg
         self.commands = self._commands(neural, emg)
+        if emg is not None:  # EMGCoverageError: a stray column or a partly recorded group
+            emg.check_covers({f"{loop}/{c}": cmd.group.muscle_names
+                              for loop, cmds in self.commands.items() for c, cmd in cmds})
         self.open_loop = {
             (loop, c): [emg.muscles.index(mu) for mu in cmd.group.muscle_names]
             for loop, cmds in self.commands.items()
