@@ -211,3 +211,33 @@ def test_run_plots_itself(tmp_path):
     import matplotlib.pyplot as plt
 
     plt.close("all")
+
+
+def test_run_plot_steer_torque_is_the_torque_at_the_handlebar():
+    """With hands on the grips the steer-torque panel's first line is the handlebar torque
+    (through the grips' reactions), the muscles' steer-equivalent torque a second, labelled
+    line; without grips (same signals) only the delivered torque is drawn."""
+    import types
+
+    import matplotlib.pyplot as plt
+
+    from motorider_pin.viz.plots import plot_run
+
+    t = np.linspace(0.0, 1.0, 11)
+    names = ("x", "y", "z", "yaw", "roll", "pitch", "rear_wheel", "steer", "front_wheel")
+    q = np.zeros((t.size, len(names)))
+
+    def run(bar):
+        sig = {"steer_delivered": 3.0 * t, "steer_demand": 4.0 * t, "handlebar_torque": bar}
+        return types.SimpleNamespace(q_names=names, t=t, q=q, v=q, signals=sig, road="",
+                                     completed=True, status="completed")
+
+    fig = plot_run(run(1.5 * t))
+    panel = next(a for a in fig.axes if a.get_ylabel() == "steer torque [N m]")
+    lines = {ln.get_label(): ln.get_ydata() for ln in panel.get_lines()}
+    np.testing.assert_array_equal(lines["at the handlebar"], 1.5 * t)
+    np.testing.assert_array_equal(lines["muscle steer-equivalent"], 3.0 * t)
+    fig = plot_run(run(3.0 * t))  # no grips: the handlebar torque is the delivered torque
+    panel = next(a for a in fig.axes if a.get_ylabel() == "steer torque [N m]")
+    assert [ln.get_label() for ln in panel.get_lines()] == ["delivered", "demand"]
+    plt.close("all")

@@ -228,7 +228,11 @@ def _rigid_maneuvers(out: Path, fidelities: tuple[str, ...], duration: float,
                     "rider": rider,
                     "speed": speed,
                     "status": run.status,
-                    "peak steer torque [N m]": float(np.abs(run.signals["steer_delivered"]).max()),
+                    # The torque at the handlebar (through the grips with hands on them).
+                    "peak steer torque [N m]": float(np.abs(run.signals.get(
+                        "handlebar_torque", run.signals["steer_delivered"])).max()),
+                    "peak muscle steer-equivalent torque [N m]": float(
+                        np.abs(run.signals["steer_delivered"]).max()),
                     "max roll [deg]": float(np.degrees(np.abs(run.q[:, i_roll]).max())),
                     "max steer [deg]": float(np.degrees(np.abs(run.q[:, i_steer]).max())),
                     "plot": f"{stem}.png",
@@ -256,6 +260,7 @@ def _maneuver_sections(runs: list[dict], disturbance_rows: list[dict]) -> list[s
         "rider",
         "speed",
         "peak steer torque [N m]",
+        "peak muscle steer-equivalent torque [N m]",
         "max roll [deg]",
         "max steer [deg]",
         "status",
@@ -267,7 +272,9 @@ def _maneuver_sections(runs: list[dict], disturbance_rows: list[dict]) -> list[s
         "controller gains, the rider's mass distribution beyond Table 2 or any tyre data; "
         "here the corner is a 41&deg; roll target at 20 m/s with gains from "
         "<code>motorider tune</code>, the motorcycle rolls on rigid wheels, and the arms "
-        "hold the bars through Table 2's K_a. The steer torque needed depends mostly on "
+        "hold the bars through Table 2's K_a. The steer torque is the torque at the handlebar "
+        "(through the grips' reactions where the hands hold them; the muscles' "
+        "steer-equivalent torque beside it). It depends mostly on "
         "speed, roll rate and the arms' stiffness, so it differs from the paper's 39 N m.</p>"
     )
     dcols = ["rider", "tyre", "status", "max |pelvis-seat force| [N]", "max roll [deg]",

@@ -185,11 +185,17 @@ def _run_panels(run) -> list[tuple[str, list[tuple[str, np.ndarray | None]]]]:
     """plot_run's panels: ``(y label, [(label, values or None)])`` in N m, deg, deg/s, m, m/s, N."""
     names = list(run.q_names)
     deg = np.degrees
+    # The torque a rider feels: at the handlebar, through the grips' reactions; with hands on
+    # the grips the muscles' steer-equivalent torque is a second, labelled line.
+    bar, delivered = run.signals.get("handlebar_torque"), run.signals.get("steer_delivered")
+    through_grips = bar is not None and delivered is not None and not np.array_equal(bar, delivered)
     panels = [
         (
             "steer torque [N m]",
             [
-                ("delivered", run.signals.get("steer_delivered")),
+                ("at the handlebar" if through_grips else "delivered",
+                 bar if through_grips else delivered),
+                ("muscle steer-equivalent", delivered if through_grips else None),
                 ("demand", run.signals.get("steer_demand")),
             ],
         ),
