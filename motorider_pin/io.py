@@ -20,6 +20,10 @@ __all__ = [
 ]
 
 
+#: Bytes that atomic_write's temporary file adds to an output's name (".", ".", 8, ".tmp").
+TEMPORARY_EXTRA = 14
+
+
 def check_writable(path: str | Path) -> Path:
     """Return ``path`` if a file can be written there (atomically), else raise ``ValueError``.
 
@@ -32,6 +36,15 @@ def check_writable(path: str | Path) -> Path:
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise ValueError(f"output '{path}': folder '{folder}' does not exist")
+    # atomic_write's temporary name is ".<name>.<8 random>.tmp": it must fit the folder's
+    # limit on a name's length too.
+    try:
+        limit = os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError, AttributeError):
+        limit = 255
+    if len(path.name.encode()) > limit - TEMPORARY_EXTRA:
+        raise ValueError(f"output '{path.name[:40]}...': the name has {len(path.name.encode())} "
+                         f"bytes; at most {limit - TEMPORARY_EXTRA} in this folder")
     if path.is_dir():
         raise ValueError(f"output '{path}' is a folder, not a file")
     if path.exists() and not path.is_file():

@@ -710,3 +710,20 @@ def test_grid_axis_num_is_limited_before_allocation():
         UsageError, match=r"g.yaml:4: parameter 'c': num 2,000,000,000 is more than"
     ):
         sweep.parse_grid(text, "g.yaml")
+
+
+@pytest.mark.parametrize("flag", ["--json", "--plot"])
+def test_empty_output_name_is_exit_2(tmp_path, capsys, no_model, flag):
+    code, _, err = run(["eigen", "benchmark", "--speeds", "0:1:2", flag, ""], capsys)
+    assert code == 2 and one_line(err) and f"{flag}: empty file name" in err, err
+
+
+def test_over_long_output_name_is_exit_2_before_work(tmp_path, capsys, no_model):
+    """A name the file system cannot hold (with atomic_write's temporary suffix) is refused
+    up front, naming the limit, instead of 'File name too long' after the work (exit 1)."""
+    name = tmp_path / ("a" * 300 + ".json")
+    code, _, err = run(["eigen", "benchmark", "--speeds", "0:1:2", "--json", name], capsys)
+    assert code == 2 and one_line(err) and "bytes; at most 241" in err, err
+    ok = tmp_path / ("b" * 236 + ".json")  # 241 bytes: the longest that fits
+    code, _, err = run(["eigen", "benchmark", "--speeds", "0:1:2", "--json", ok], capsys)
+    assert code == 1 and "model" in err  # got past the checks to the (refused) model build

@@ -174,6 +174,9 @@ def check_outputs(
         Files the command reads: no output may be one of them.
     """
     todo = [o if isinstance(o, Output) else Output("output", o) for o in outputs]
+    for o in todo:  # given, but empty: never ignored
+        if o.path is not None and not str(o.path).strip():
+            raise UsageError(f"{o.flag}: empty file name")
     todo = [o for o in todo if o.path]
     read = [Path(p) for p in inputs if p]
     seen: list[tuple[Output, Path]] = []
