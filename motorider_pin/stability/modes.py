@@ -412,67 +412,94 @@ def name_modes(
     """
     lam = np.asarray(eigenvalues)
     vec = np.asarray(eigenvectors)
-    v = np.asarray(speeds, dtype=float)
-    w = np.gradient(v) if v.size > 1 else np.ones(1)
-    w = np.abs(w) / np.abs(w).sum()
+    w = _speed_weights(speeds)
     shares = energy_shares(vec, basis)
-    groups = basis.groups
     coords = list(basis.states[: len(basis.coordinate_groups)])
     ir = coords.index("roll") if "roll" in coords else None
     ist = coords.index("steer") if "steer" in coords else None
-    units = _units(lam, w)
-    names = [""] * lam.shape[1]
     info: list[dict] = [{} for _ in range(lam.shape[1])]
     records = []
-    for members in units:
-        sh = shares[:, :, members].mean(axis=2)  # (ns, groups)
-        mean = {g: _mean(sh[:, k], w) for k, g in enumerate(groups)}
-        # Both members count alike (which one tracking puts first is no evidence).
-        osc_m = _oscillating(lam[:, members])  # (ns, members)
-        osc_w = w * osc_m.mean(axis=1)
-        osc = bool(osc_w.sum() >= OSCILLATING * w.sum())
-        if ir is not None and ist is not None:
-            # Both members of a pair (two real roots where it does not oscillate).
-            x = vec[:, :, members]
-            ratio = np.abs(x[:, ir]) / np.maximum(np.abs(x[:, ist]), 1e-300)
-            logr = np.log(np.clip(ratio, 1e-12, 1e12)).mean(axis=1)
-            rho_all = float(np.exp(_mean(logr, w)))
-            rho = float(np.exp(_mean(logr, osc_w))) if osc else rho_all
-        else:
-            rho_all = rho = 1.0 if ir is not None else 0.0
-        f_m = np.abs(lam[:, members].imag) / (2 * np.pi)
-        freq = _mean((f_m * osc_m).sum(axis=1) / np.maximum(osc_m.sum(axis=1), 1), osc_w)
-        freq = freq if osc else 0.0
-        fam = {
-            "lateral": sum(mean.get(g, 0.0) for g in LATERAL_GROUPS),
-            "in-plane": sum(mean.get(g, 0.0) for g in IN_PLANE_GROUPS),
-            "rider": sum(s for g, s in mean.items() if g.startswith("rider")),
-        }
-        order = sorted(fam, key=fam.get, reverse=True)
-        family = order[0]
-        # A second family mixes in with its share; the rider's with its largest group's (a
-        # lateral mode carries the whole rider along, a little in each joint).
-        top_rider = max((s for g, s in mean.items() if g.startswith("rider")), default=0.0)
-        mix = {f: (top_rider if f == "rider" else fam[f]) for f in order[1:]}
-        second = max(mix, key=mix.get)
-        feats = (mean, osc, rho, rho_all, vec[:, :, members], basis, w)
-        base = _family_name(family, *feats)
-        name = base if mix[second] < MIXED_SHARE else f"{base}/{_family_name(second, *feats)}"
-        score = fam[family]
-        if name == "weave":
-            score *= min(rho, 1.0 / rho) if rho > 0 else 0.0
-        size = _mean(np.abs(lam[:, members]).mean(axis=1), w)
-        records.append((members, name, score, freq, size))
+    for members in _units(lam, w):
+        record, unit_info = _describe_unit(members, lam, vec, shares, basis, w, ir, ist)
+        records.append(record)
         for j in members:
-            info[j] = {
-                "family": family,
-                "shares": mean,
-                "oscillates": osc,
-                "roll_steer": rho,
-                "frequency_hz": freq,
-            }
-    # Repeats: the best score keeps the bare name (within WEAVE_TIE of it: the lowest
-    # frequency, then the smallest |lambda|); the others are numbered by increasing |lambda|.
+            info[j] = dict(unit_info)  # one dict per column, as callers may edit one
+    return _number_repeats(records, lam.shape[1]), info
+
+
+def _speed_weights(speeds: np.ndarray) -> np.ndarray:
+    """Each speed's share of the range (speeds [m/s]; weights dimensionless, summing to 1)."""
+    v = np.asarray(speeds, dtype=float)
+    w = np.gradient(v) if v.size > 1 else np.ones(1)
+    return np.abs(w) / np.abs(w).sum()
+
+
+def _unit_roll_steer(x: np.ndarray, ir, ist, w: np.ndarray, osc_w: np.ndarray, osc: bool):
+    """Roll over steer amplitude of a unit's eigenvectors ``x`` (rad/rad, geometric means):
+    ``(rho, rho_all)``, over its oscillating range and over the whole range."""
+    if ir is not None and ist is not None:
+        # Both members of a pair (two real roots where it does not oscillate).
+        ratio = np.abs(x[:, ir]) / np.maximum(np.abs(x[:, ist]), 1e-300)
+        logr = np.log(np.clip(ratio, 1e-12, 1e12)).mean(axis=1)
+        rho_all = float(np.exp(_mean(logr, w)))
+        rho = float(np.exp(_mean(logr, osc_w))) if osc else rho_all
+    else:
+        rho_all = rho = 1.0 if ir is not None else 0.0
+    return rho, rho_all
+
+
+def _unit_family(mean: dict) -> tuple[str, str, dict, dict]:
+    """A unit's family from its speed-averaged group shares: ``(family, second, fam, mix)``,
+    the family shares and the share each other family mixes in with."""
+    fam = {
+        "lateral": sum(mean.get(g, 0.0) for g in LATERAL_GROUPS),
+        "in-plane": sum(mean.get(g, 0.0) for g in IN_PLANE_GROUPS),
+        "rider": sum(s for g, s in mean.items() if g.startswith("rider")),
+    }
+    order = sorted(fam, key=fam.get, reverse=True)
+    # A second family mixes in with its share; the rider's with its largest group's (a
+    # lateral mode carries the whole rider along, a little in each joint).
+    top_rider = max((s for g, s in mean.items() if g.startswith("rider")), default=0.0)
+    mix = {f: (top_rider if f == "rider" else fam[f]) for f in order[1:]}
+    return order[0], max(mix, key=mix.get), fam, mix
+
+
+def _describe_unit(members, lam, vec, shares, basis, w, ir, ist) -> tuple[tuple, dict]:
+    """Name, score and features of one unit (a column or a conjugate pair): the record
+    ``(members, name, score, frequency [Hz], mean |lambda| [1/s])`` and its info dict."""
+    sh = shares[:, :, members].mean(axis=2)  # (ns, groups)
+    mean = {g: _mean(sh[:, k], w) for k, g in enumerate(basis.groups)}
+    # Both members count alike (which one tracking puts first is no evidence).
+    osc_m = _oscillating(lam[:, members])  # (ns, members)
+    osc_w = w * osc_m.mean(axis=1)
+    osc = bool(osc_w.sum() >= OSCILLATING * w.sum())
+    rho, rho_all = _unit_roll_steer(vec[:, :, members], ir, ist, w, osc_w, osc)
+    f_m = np.abs(lam[:, members].imag) / (2 * np.pi)
+    freq = _mean((f_m * osc_m).sum(axis=1) / np.maximum(osc_m.sum(axis=1), 1), osc_w)
+    freq = freq if osc else 0.0
+    family, second, fam, mix = _unit_family(mean)
+    feats = (mean, osc, rho, rho_all, vec[:, :, members], basis, w)
+    base = _family_name(family, *feats)
+    name = base if mix[second] < MIXED_SHARE else f"{base}/{_family_name(second, *feats)}"
+    score = fam[family]
+    if name == "weave":
+        score *= min(rho, 1.0 / rho) if rho > 0 else 0.0
+    size = _mean(np.abs(lam[:, members]).mean(axis=1), w)
+    info = {
+        "family": family,
+        "shares": mean,
+        "oscillates": osc,
+        "roll_steer": rho,
+        "frequency_hz": freq,
+    }
+    return (members, name, score, freq, size), info
+
+
+def _number_repeats(records: list, n: int) -> list[str]:
+    """One name per column from the unit records: of repeats of a name the best score keeps
+    the bare name (within WEAVE_TIE of it: the lowest frequency, then the smallest
+    |lambda|); the others are numbered by increasing |lambda|."""
+    names = [""] * n
     by_name: dict[str, list] = {}
     for rec in records:
         by_name.setdefault(rec[1], []).append(rec)
@@ -484,7 +511,7 @@ def name_modes(
         for rank, rec in enumerate([first, *rest], start=1):
             for j in rec[0]:
                 names[j] = name if rank == 1 else f"{name} {rank}"
-    return names, info
+    return names
 
 
 def _compare(a: float, b: float) -> int:
