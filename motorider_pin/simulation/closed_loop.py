@@ -895,18 +895,12 @@ def run(rd: ReducedDynamics, maneuver, speed: float, duration: float, gains, neu
     """
     from tqdm import tqdm
 
-    from motorider_pin.simulation.result import SimulationResult
-
     maneuver.check_speed(speed)
     duration, _ = maneuver.stop(speed, duration)
     veh = rd.vehicle
     cl = loop or build_closed_loop(rd, maneuver, speed, gains, neural, jit=jit,
                                   duration=duration)
-    n, nu = cl.sizes["n"], cl.sizes["nu"]
     times = np.arange(0.0, duration + 0.5 * output_step, output_step)
-    wheel = veh.index(veh.forward_speed_joint)
-    normal_idx = rd.normal_rows
-    roll = veh.index("roll")
     record = cl.record()
     first = [np.asarray(x) for x in record(0.0, cl.z0, cl.p)]
     first[0] = cl.z0[:, None]  # the initial state is recorded as given, like the Python path
@@ -916,10 +910,9 @@ def run(rd: ReducedDynamics, maneuver, speed: float, duration: float, gains, neu
     # Divergence watch (controlled runs only), on the Python path's signals and times.
     watch = divergence if maneuver.controlled else None
     per_window = max(1, round(watch.window / output_step)) if watch else 0
-    steer = veh.index("steer")
-    i_ref = cl.signal_names.index("roll_reference")
-    i_dref = cl.signal_names.index("roll_reference_rate")
-    watched = [[first[2][steer]], [first[4][i_ref] - first[0][roll]], [first[4][i_dref]]]
+    picks = (veh.index("steer"), veh.index("roll"), cl.signal_names.index("roll_reference"),
+             cl.signal_names.index("roll_reference_rate"))
+    watched = [[x] for x in _watched_samples(first, *picks)]
     bar = tqdm(total=len(times) - 1, desc=f"simulate {maneuver.name}", unit="step",
                disable=None, leave=False)
     z = cl.z0.copy()
@@ -930,50 +923,21 @@ def run(rd: ReducedDynamics, maneuver, speed: float, duration: float, gains, neu
     while k < len(times):
         K = min(max(1, block), len(times) - k)
         K = min([K] + [s - k + 1 for s in stops if s >= k])
-        t0, h = times[k - 1], output_step
-        if K not in blocks:
-            blocks[K] = (cl.integrator(rtol, atol, K), record.map(K))
-        integ, rec = blocks[K]
-        try:
-            xf = integ(x0=z, p=[t0, h, *cl.p])["xf"]
-            st = integ.stats()
-            n_eval = int(st["nfevals"])
-            if stats is not None:
-                for key in _STATS:
-                    stats[key] = stats.get(key, 0) + st.get(key, 0)
-            outs = [np.asarray(x) for x in rec(t0 + h * np.arange(1.0, K + 0.5), xf, cl.p)]
-        except RuntimeError:  # find the failing interval and say what failed
-            outs, status, n_eval = _single_steps(cl, record, blocks, rtol, atol, z, t0, h, K)
-            completed = status == "completed"
-            outcome = "completed" if completed else "integrator_failure"
-        zs, lams = outs[0], outs[5]
+        # The status is "completed" here: a block that ends otherwise ends the run.
+        outs, status, n_eval = _integrate_block(cl, record, blocks, rtol, atol, z,
+                                                times[k - 1], output_step, K, stats)
+        completed = status == "completed"
+        outcome = "completed" if completed else "integrator_failure"
+        zs = outs[0]
         m_ok = zs.shape[1]
         if watch:
-            watched[0].append(outs[2][steer])
-            watched[1].append(outs[4][i_ref] - zs[roll])
-            watched[2].append(outs[4][i_dref])
-        for j in range(m_ok):  # events, in the Python path's order (before a later failure)
-            t1 = times[k + j]
-            lost = [wc.name for wc, i in zip(veh.contacts, normal_idx, strict=True)
-                    if lams[i, j] <= 0.0]
-            if abs(zs[roll, j]) > roll_limit:
-                status = f"capsize at t = {t1:.3f} s (|roll| > {roll_limit} rad)"
-                outcome = "capsize"
-            elif lost:
-                status = f"contact loss ({', '.join(lost)} wheel) at t = {t1:.3f} s"
-                outcome = "contact_loss"
-            elif watch and (k + j) % per_window == 0:
-                cut = k + j + 1  # samples 0 .. k + j
-                found = watch.check(per_window,
-                                    *(np.concatenate(w)[:cut] for w in watched[:2]),
-                                    np.concatenate(watched[2])[:cut] == 0.0)
-                if not found:
-                    continue
-                status, outcome = f"diverged at t = {t1:.3f} s: {found}", "diverged"
-            else:
-                continue
-            completed, m_ok = False, j + 1
-            break
+            for buf, x in zip(watched, _watched_samples(outs, *picks), strict=True):
+                buf.append(x)
+        event = _block_event(veh, rd.normal_rows, times, k, zs, outs[5], m_ok, picks[1],
+                             roll_limit, watch, per_window, watched)
+        if event is not None:
+            status, outcome, m_ok = event
+            completed = False
         for buf, arr in zip(cols, outs, strict=True):
             buf.append(arr[:, :m_ok])
         evals += [evals[-1]] * (m_ok - 1) + [evals[-1] + n_eval] if m_ok else []
@@ -983,6 +947,80 @@ def run(rd: ReducedDynamics, maneuver, speed: float, duration: float, gains, neu
         z = zs[:, -1].copy()
         k += K
     bar.close()
+    return _run_result(rd, cl, times, cols, evals, completed, status, outcome)
+
+
+def _watched_samples(outs: list, steer: int, roll: int, i_ref: int, i_dref: int) -> tuple:
+    """The divergence watch's samples of a block of records: steer angle [rad], roll
+    reference minus roll [rad], roll-reference rate [rad/s]."""
+    return outs[2][steer], outs[4][i_ref] - outs[0][roll], outs[4][i_dref]
+
+
+def _integrate_block(cl: ClosedLoop, record, blocks: dict, rtol: float, atol: float,
+                     z: np.ndarray, t0: float, h: float, K: int, stats: dict | None):
+    """Integrate ``K`` output intervals of ``h`` [s] from ``z`` at ``t0`` [s] (the integrator
+    and record map of ``K`` built once into ``blocks``): ``(records, status,
+    right-hand-side evaluations)``; on a failure the intervals one by one, up to the
+    failing one, with what failed as the status."""
+    if K not in blocks:
+        blocks[K] = (cl.integrator(rtol, atol, K), record.map(K))
+    integ, rec = blocks[K]
+    try:
+        xf = integ(x0=z, p=[t0, h, *cl.p])["xf"]
+        st = integ.stats()
+        n_eval = int(st["nfevals"])
+        if stats is not None:
+            for key in _STATS:
+                stats[key] = stats.get(key, 0) + st.get(key, 0)
+        outs = [np.asarray(x) for x in rec(t0 + h * np.arange(1.0, K + 0.5), xf, cl.p)]
+    except RuntimeError:  # find the failing interval and say what failed
+        outs, status, n_eval = _single_steps(cl, record, blocks, rtol, atol, z, t0, h, K)
+        return outs, status, n_eval
+    return outs, "completed", n_eval
+
+
+def _block_event(veh, normal_idx, times: np.ndarray, k: int, zs: np.ndarray,
+                 lams: np.ndarray, m_ok: int, roll: int, roll_limit: float, watch,
+                 per_window: int, watched: list):
+    """The first event among a block's ``m_ok`` outputs (from output ``k``), in the Python
+    path's order (before a later failure): ``(status, outcome, outputs kept)``, or None.
+    Capsize is ``|roll| > roll_limit`` [rad], contact loss a normal load <= 0 [N]."""
+    for j in range(m_ok):
+        t1 = times[k + j]
+        lost = [wc.name for wc, i in zip(veh.contacts, normal_idx, strict=True)
+                if lams[i, j] <= 0.0]
+        if abs(zs[roll, j]) > roll_limit:
+            status = f"capsize at t = {t1:.3f} s (|roll| > {roll_limit} rad)"
+            outcome = "capsize"
+        elif lost:
+            status = f"contact loss ({', '.join(lost)} wheel) at t = {t1:.3f} s"
+            outcome = "contact_loss"
+        elif watch and (k + j) % per_window == 0:
+            cut = k + j + 1  # samples 0 .. k + j
+            found = watch.check(per_window,
+                                *(np.concatenate(w)[:cut] for w in watched[:2]),
+                                np.concatenate(watched[2])[:cut] == 0.0)
+            if not found:
+                continue
+            status, outcome = f"diverged at t = {t1:.3f} s: {found}", "diverged"
+        else:
+            continue
+        return status, outcome, j + 1
+    return None
+
+
+def _run_result(rd: ReducedDynamics, cl: ClosedLoop, times: np.ndarray, cols: list,
+                evals: list, completed: bool, status: str, outcome: str):
+    """The :class:`~motorider_pin.simulation.result.SimulationResult` of the recorded
+    blocks: states, speeds, torques [N m], energy [J], constraint residual, and the signals
+    (normal loads and tyre forces [N], contact points [m], forward speed [m/s],
+    right-hand-side evaluations)."""
+    from motorider_pin.simulation.result import SimulationResult
+
+    veh = rd.vehicle
+    n, nu = cl.sizes["n"], cl.sizes["nu"]
+    wheel = veh.index(veh.forward_speed_joint)
+    normal_idx = rd.normal_rows
     Z, R, V, TAU, SIG, LAM, E = (np.hstack(b).T for b in cols)
     m = Z.shape[0]
     signals = {name: SIG[:, i] for i, name in enumerate(cl.signal_names)}
