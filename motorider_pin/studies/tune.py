@@ -814,29 +814,18 @@ def tune_schedule(
     cl = _closed_loops(rd, active, base)
     cl_loops = [lp for lp, _ in cl]
     limits = _limits(rd, cl)
-    kw = {"target": 0.2, "horizon": 4.0, "effort": 1e-5, "margin": 0.05,
-          "through_body": True, "limit_weight": 10.0, "settle": None,
-          "overshoot": None, "corner": True}
-    kw.update(options)
+    kw = _schedule_options(options)
     count = [0]
     per_speed, costs, worst, secs = [], [], [], []
     bar = tqdm(total=maxiter * len(speeds), desc="tune", unit="generation", disable=None,
                leave=False)
+    search = (cl_loops, names, bounds, limits, seed, maxiter, popsize, kw, count, bar)
     for V in speeds:
         t0 = time.perf_counter()
         at = point_rolls(rolls, V, turn_up_to)
-        for r in at:  # the operating points first (steady turns), outside the search
-            operating_point(rd, float(V), float(r))
-        starts = [w.at(float(V)) for w in warm] + per_speed[-1:]
-        bar.set_description(f"tune {V:g} m/s")
-        g, c = _tune_core(rd, np.array([V]), cl_loops, names, bounds, limits, base.at(float(V)),
-                          seed, maxiter, popsize, kw["target"], kw["horizon"], kw["effort"],
-                          kw["margin"], kw["through_body"], at, kw["limit_weight"],
-                          starts, count, bar, f"{V:g} m/s ",
-                          previous=(float(speeds[len(per_speed) - 1]), per_speed[-1])
-                          if midpoints and per_speed else None,
-                          settle=kw["settle"], overshoot=kw["overshoot"],
-                          corner=kw["corner"])
+        previous = ((float(speeds[len(per_speed) - 1]), per_speed[-1])
+                    if midpoints and per_speed else None)
+        g, c = _tune_speed(rd, V, at, base, warm, per_speed[-1:], previous, *search)
         w = spectrum(rd, float(V), g, tuple(cl_loops), at, through_body)
         per_speed.append(g)
         costs.append(c)
@@ -846,6 +835,46 @@ def tune_schedule(
             progress(f"tune {V:g} m/s: cost {c:.4g}, max real part {w:.4g} 1/s, "
                      f"{secs[-1]:.1f} s")
     bar.close()
+    gains = _schedule_gains(rd, speeds, per_speed, names, cl_loops, base, seed)
+    mids = np.array([spectrum(rd, 0.5 * (a + b), gains, tuple(cl_loops), (0.0,), through_body)
+                     for a, b in itertools.pairwise(speeds)])
+    return ScheduleResult(gains, speeds, np.array(costs), np.array(worst), np.array(secs),
+                          tuple(float(r) for r in rolls), tuple(cl_loops), count[0], mids,
+                          float(turn_up_to))
+
+
+def _schedule_options(options: dict) -> dict:
+    """The cost and search options of :func:`tune_schedule`: the defaults (``target`` a
+    0.2 rad roll step, ``horizon`` 4 s, ...) updated with ``options``."""
+    kw = {"target": 0.2, "horizon": 4.0, "effort": 1e-5, "margin": 0.05,
+          "through_body": True, "limit_weight": 10.0, "settle": None,
+          "overshoot": None, "corner": True}
+    kw.update(options)
+    return kw
+
+
+def _tune_speed(rd: ReducedDynamics, V: float, at: tuple[float, ...], base: ControlGains,
+                warm: Sequence[ControlGains], last: list, previous, cl_loops, names, bounds,
+                limits, seed: int, maxiter: int, popsize: int, kw: dict, count: list, bar):
+    """One scheduled speed's search at ``V`` [m/s] about the rolls ``at`` [rad]: the
+    operating points solved first (steady turns, outside the search), then :func:`tune`'s
+    search warm-started with ``warm`` and ``last`` (the previous speed's gains); ``previous``
+    (speed [m/s], gains) adds the midpoint requirement. Returns ``(gains, cost)``."""
+    for r in at:  # the operating points first (steady turns), outside the search
+        operating_point(rd, float(V), float(r))
+    starts = [w.at(float(V)) for w in warm] + last
+    bar.set_description(f"tune {V:g} m/s")
+    return _tune_core(rd, np.array([V]), cl_loops, names, bounds, limits, base.at(float(V)),
+                      seed, maxiter, popsize, kw["target"], kw["horizon"], kw["effort"],
+                      kw["margin"], kw["through_body"], at, kw["limit_weight"],
+                      starts, count, bar, f"{V:g} m/s ", previous=previous,
+                      settle=kw["settle"], overshoot=kw["overshoot"], corner=kw["corner"])
+
+
+def _schedule_gains(rd: ReducedDynamics, speeds: np.ndarray, per_speed: list, names: list,
+                    cl_loops: list, base: ControlGains, seed: int) -> ControlGains:
+    """The per-speed gains (speeds [m/s]) as one schedule: the tuned gains, the set-point
+    weights, and the base's scheduled gains not tuned."""
     weights = tuple(LOOPS[lp].setpoint_weight_name for lp in cl_loops
                     if LOOPS[lp].setpoint_weight_name)
     sched_names = tuple(names) + weights + tuple(
@@ -854,13 +883,8 @@ def tune_schedule(
         and g in dict(base.schedule[1])
     )
     veh = rd.vehicle
-    gains = ControlGains.scheduled_from(
+    return ControlGains.scheduled_from(
         speeds, per_speed, names=sched_names,
         source=f"motorider tune --schedule (differential evolution, seed {seed})",
         model=veh.name, rider=veh.fidelity, tyre=veh.tyre,
     )
-    mids = np.array([spectrum(rd, 0.5 * (a + b), gains, tuple(cl_loops), (0.0,), through_body)
-                     for a, b in itertools.pairwise(speeds)])
-    return ScheduleResult(gains, speeds, np.array(costs), np.array(worst), np.array(secs),
-                          tuple(float(r) for r in rolls), tuple(cl_loops), count[0], mids,
-                          float(turn_up_to))
