@@ -326,6 +326,9 @@ class ReducedDynamics:
 
     # ------------------------------------------------------------------ symbolic pieces
     def _build_graphs(self) -> None:
+        """The symbolic (SX) graphs of the model: the contact and closure constraint rows,
+        the contact frames, the tyre kinematics, mass matrix, bias and aerodynamic forces,
+        into :attr:`_graphs` (lengths [m], velocities [m/s], angles [rad])."""
         veh, twin, n, par = self.vehicle, self.twin, self.vehicle.nv, self.parameters
         q, v = ca.SX.sym("q", n), ca.SX.sym("v", n)
         P, pn = ([twin.parameters], ["p"]) if self._np else ([], [])
@@ -334,7 +337,6 @@ class ReducedDynamics:
         vel_rows, holonomic, kinematics, force_maps = [], [], [], []
         slip_kin, slip_maps = [], []  # with longitudinal slip: the tangential rows' place
         frames = []  # per wheel: contact point [m] and rolling (heading) direction, world axes
-        ez = ca.DM([0.0, 0.0, 1.0])
         at_q0 = twin.joint_placements(veh.q0) if par is not None else None
         road = veh.road
         surface = road.surface if road is not None and road.has_surface else None
@@ -343,72 +345,16 @@ class ReducedDynamics:
             R, p = placements[jid]
             lin, ang = velocities[jid]
             omega = R @ ang
+            rows = (holonomic, vel_rows, kinematics, force_maps, slip_kin, slip_maps)
             if surface is not None:  # on the road's surface (contact.surface_contact)
-                frames += self._surface_rows(q, v, R, p, R @ lin, omega, wc, surface,
-                                             holonomic, vel_rows, kinematics, force_maps,
-                                             slip_kin, slip_maps)
-                continue
-            off = ca.vertcat(*contact_offset(R, wc))
-            a = R[:, 1]  # contact frame: heading t = normalised a x e_z, lateral e_z x t (left)
-            norm = ca.sqrt(a[0] ** 2 + a[1] ** 2)
-            t = ca.vertcat(a[1] / norm, -a[0] / norm, 0.0)
-            frames += [p + off, t]
-            vp = R @ lin + ca.cross(omega, off)
-            if wc.tread is not None:  # radial tyre spring (contact.WheelContact.tread)
-                it = veh.index(wc.tread)
-                d = ca.vertcat(*radial_direction(R))
-                vp = vp - ez * (q[it] * ca.cross(omega, d)[2] + v[it] * d[2])
-                wc = deflected(wc, q[it])
-                frames[-2] = p + ca.vertcat(*contact_offset(R, wc))  # the deflected contact
-            holonomic.append(contact_height(R, p[2], wc))
-            if not self.tyres:
-                vel_rows.append(vp)
-                continue
-            lat = ca.vertcat(-t[1], t[0], 0.0)
-            if self.slip:  # the tangential row becomes a slip velocity and its force's map
-                vel_rows.append(vp[2])
-                slip_kin.append(ca.dot(vp, t))
-                slip_maps.append(ca.jacobian(ca.dot(vp, t), v))
+                frames += self._surface_rows(q, v, R, p, R @ lin, omega, wc, surface, *rows)
             else:
-                vel_rows.append(ca.vertcat(vp[2], ca.dot(vp, t)))
-            kinematics += [ca.dot(vp, lat), ca.dot(R @ lin, t), -ca.asin(a[2])]
-            force_maps += [ca.jacobian(ca.dot(vp, lat), v), ca.jacobian(ca.dot(omega, ez), v)]
+                frames += self._flat_rows(q, v, R, p, lin, omega, wc, *rows)
         kinematics += slip_kin
         force_maps += slip_maps
-        for cl in veh.closures:
-            ja, jb = veh.joint_id(cl.joint_a), veh.joint_id(cl.joint_b)
-            Ra, pa = placements[ja]
-            Rb, pb = placements[jb]
-            point_a, axis_a, point_b, perp_b = cl.point_a, cl.axis_a, cl.point_b, cl.perp_b
-            if par is not None:  # the closure's local points from the parametric placements
-                G, grip = par.closure(cl.name)
-                (Ra0, pa0), (Rb0, pb0) = at_q0[ja], at_q0[jb]
-                point_a, axis_a = Ra0.T @ (G - pa0), Ra0.T @ grip
-                point_b = Rb0.T @ (G - pb0)
-                perp_b = [Rb0.T @ ca.DM(row) for row in ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])]
-            g = [(pa + Ra @ point_a) - (pb + Rb @ point_b)]
-            if cl.kind == "revolute":
-                axis = Ra @ axis_a
-                g += [ca.dot(axis, Rb @ perp_b[k]) for k in range(2)]
-            g = ca.vertcat(*g)
-            holonomic.append(g)
-            vel_rows.append(ca.jtimes(g, q, v))
-        vp = ca.vertcat(*vel_rows)
+        self._closure_rows(q, v, placements, at_q0, holonomic, vel_rows)
+        self._constraint_graphs(q, v, P, pn, vel_rows, holonomic, frames)
         g = self._graphs
-        g["f_constraint"] = ca.Function(
-            "constraint",
-            [q, v, *P],
-            [ca.jacobian(vp, v), ca.jtimes(vp, q, v)],
-            ["q", "v", *pn],
-            ["A", "drift"],
-        )
-        g["f_holonomic"] = ca.Function(
-            "holonomic", [q, *P], [ca.vertcat(*holonomic)], ["q", *pn], ["g"]
-        )
-        g["f_contact_frames"] = ca.Function(
-            "contact_frames", [q, *P], [ca.horzcat(*frames[0::2]), ca.horzcat(*frames[1::2])],
-            ["q", *pn], ["points", "headings"]
-        )
         if self.tyres:
             # Per wheel: lateral sliding velocity [m/s], forward speed [m/s], camber [rad];
             # and the maps of a lateral force and a normal moment to generalised forces;
@@ -427,6 +373,84 @@ class ReducedDynamics:
         if veh.vp.aero:
             aero = self._aero_forces(q, v, P[0] if P else None)
             g["f_aero"] = ca.Function("aero", [q, v, *P], [aero], ["q", "v", *pn], ["tau"])
+
+    def _flat_rows(self, q, v, R, p, lin, omega, wc, holonomic, vel_rows, kinematics,
+                   force_maps, slip_kin, slip_maps) -> list:
+        """One wheel's rows on flat ground (SX), appended to the lists: the holonomic
+        contact height [m], the contact point's velocity rows [m/s] (with tyres: normal,
+        then heading unless slip makes it a slip velocity), and with tyres the lateral
+        sliding velocity [m/s], forward speed [m/s], camber [rad] and their force maps.
+        Returns the contact point [m] and the heading ``t`` (world axes)."""
+        ez = ca.DM([0.0, 0.0, 1.0])
+        off = ca.vertcat(*contact_offset(R, wc))
+        a = R[:, 1]  # contact frame: heading t = normalised a x e_z, lateral e_z x t (left)
+        norm = ca.sqrt(a[0] ** 2 + a[1] ** 2)
+        t = ca.vertcat(a[1] / norm, -a[0] / norm, 0.0)
+        frames = [p + off, t]
+        vp = R @ lin + ca.cross(omega, off)
+        if wc.tread is not None:  # radial tyre spring (contact.WheelContact.tread)
+            it = self.vehicle.index(wc.tread)
+            d = ca.vertcat(*radial_direction(R))
+            vp = vp - ez * (q[it] * ca.cross(omega, d)[2] + v[it] * d[2])
+            wc = deflected(wc, q[it])
+            frames[0] = p + ca.vertcat(*contact_offset(R, wc))  # the deflected contact
+        holonomic.append(contact_height(R, p[2], wc))
+        if not self.tyres:
+            vel_rows.append(vp)
+            return frames
+        lat = ca.vertcat(-t[1], t[0], 0.0)
+        if self.slip:  # the tangential row becomes a slip velocity and its force's map
+            vel_rows.append(vp[2])
+            slip_kin.append(ca.dot(vp, t))
+            slip_maps.append(ca.jacobian(ca.dot(vp, t), v))
+        else:
+            vel_rows.append(ca.vertcat(vp[2], ca.dot(vp, t)))
+        kinematics += [ca.dot(vp, lat), ca.dot(R @ lin, t), -ca.asin(a[2])]
+        force_maps += [ca.jacobian(ca.dot(vp, lat), v), ca.jacobian(ca.dot(omega, ez), v)]
+        return frames
+
+    def _closure_rows(self, q, v, placements, at_q0, holonomic, vel_rows) -> None:
+        """The loop closures' rows (SX), appended to the lists: the points' gap [m] (and for
+        a revolute closure the axis' two perpendicularity residuals) and its rate [m/s]."""
+        veh, par = self.vehicle, self.parameters
+        for cl in veh.closures:
+            ja, jb = veh.joint_id(cl.joint_a), veh.joint_id(cl.joint_b)
+            Ra, pa = placements[ja]
+            Rb, pb = placements[jb]
+            point_a, axis_a, point_b, perp_b = cl.point_a, cl.axis_a, cl.point_b, cl.perp_b
+            if par is not None:  # the closure's local points from the parametric placements
+                G, grip = par.closure(cl.name)
+                (Ra0, pa0), (Rb0, pb0) = at_q0[ja], at_q0[jb]
+                point_a, axis_a = Ra0.T @ (G - pa0), Ra0.T @ grip
+                point_b = Rb0.T @ (G - pb0)
+                perp_b = [Rb0.T @ ca.DM(row) for row in ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0])]
+            g = [(pa + Ra @ point_a) - (pb + Rb @ point_b)]
+            if cl.kind == "revolute":
+                axis = Ra @ axis_a
+                g += [ca.dot(axis, Rb @ perp_b[k]) for k in range(2)]
+            g = ca.vertcat(*g)
+            holonomic.append(g)
+            vel_rows.append(ca.jtimes(g, q, v))
+
+    def _constraint_graphs(self, q, v, P, pn, vel_rows, holonomic, frames) -> None:
+        """The constraint Jacobian and drift [m/s^2], the holonomic residual [m] and the
+        contact frames (points [m], headings) as functions, into :attr:`_graphs`."""
+        vp = ca.vertcat(*vel_rows)
+        g = self._graphs
+        g["f_constraint"] = ca.Function(
+            "constraint",
+            [q, v, *P],
+            [ca.jacobian(vp, v), ca.jtimes(vp, q, v)],
+            ["q", "v", *pn],
+            ["A", "drift"],
+        )
+        g["f_holonomic"] = ca.Function(
+            "holonomic", [q, *P], [ca.vertcat(*holonomic)], ["q", *pn], ["g"]
+        )
+        g["f_contact_frames"] = ca.Function(
+            "contact_frames", [q, *P], [ca.horzcat(*frames[0::2]), ca.horzcat(*frames[1::2])],
+            ["q", *pn], ["points", "headings"]
+        )
 
     def _surface_rows(self, q, v, R, centre, v_centre, omega, wc, surface, holonomic,
                       vel_rows, kinematics, force_maps, slip_kin, slip_maps) -> list:
