@@ -134,60 +134,17 @@ class SimulationResult:
         """
         path = Path(path)
         where = f"run file '{path}'"
-        if not path.is_file():
-            raise RunFileError(f"{where} does not exist")
-        try:
-            npz = np.load(path, allow_pickle=False)
-        except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
-            raise RunFileError(f"{where}: not a readable NPZ file ({_one_line(exc)})") from None
-        if not isinstance(npz, np.lib.npyio.NpzFile):
-            raise RunFileError(f"{where}: not an NPZ archive (it holds a single array)")
-        try:
-            with npz:
-                missing = [k for k in RUN_KEYS if k not in npz.files]
-                if missing:
-                    raise RunFileError(
-                        f"{where}: missing key(s) {', '.join(missing)} (a run needs "
-                        f"{', '.join(RUN_KEYS)}; found {', '.join(npz.files) or 'none'})"
-                    )
-                arrays = {k: npz[k] for k in npz.files}
-        except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
-            if isinstance(exc, RunFileError):
-                raise
-            raise RunFileError(f"{where}: not a readable NPZ file ({_one_line(exc)})") from None
+        arrays = _read_arrays(path, where)
         t, q, names, urdf = (arrays[k] for k in RUN_KEYS)
-        if t.ndim != 1 or t.size < 2 or not np.issubdtype(t.dtype, np.number):
-            raise RunFileError(
-                f"{where}: 't' must be numbers with shape (n,), n >= 2; got {t.shape}")
-        t = t.astype(float)
-        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-            raise RunFileError(f"{where}: 't' must be finite and strictly increasing")
-        if names.ndim != 1 or names.dtype.kind not in "US":
-            raise RunFileError(f"{where}: 'q_names' must be a 1-D array of strings")
-        q_names = tuple(str(n) for n in names.astype(str))
-        if len(set(q_names)) != len(q_names):
-            dup = sorted({n for n in q_names if q_names.count(n) > 1})
-            raise RunFileError(
-                f"{where}: repeated coordinate name(s) {', '.join(dup)} in 'q_names'")
+        t = _checked_times(t, where)
+        q_names = _checked_names(names, where)
         shape = (t.size, len(q_names))
-        if q.ndim != 2 or q.shape != shape or not np.issubdtype(q.dtype, np.number):
-            raise RunFileError(
-                f"{where}: 'q' must have shape (len(t), len(q_names)) = "
-                f"({t.size}, {len(q_names)}); got {q.shape}"
-            )
-        q = q.astype(float)
-        if not np.all(np.isfinite(q)):
-            raise RunFileError(f"{where}: 'q' has non-finite values")
+        q = _checked_coordinates(q, shape, where)
         if urdf.ndim != 0 or urdf.dtype.kind not in "US":
             raise RunFileError(f"{where}: 'urdf' must be the URDF text (a 0-d string array)")
 
         def optional(key: str, shape: tuple[int, ...]) -> np.ndarray:
-            value = arrays.get(key)
-            if value is None:
-                return np.full(shape, np.nan)
-            if value.shape != shape or not np.issubdtype(value.dtype, np.number):
-                raise RunFileError(f"{where}: '{key}' must be numbers of shape {shape}")
-            return value.astype(float)
+            return _optional(arrays, key, shape, where)
 
         status = str(arrays.get("status", "completed"))
         completed = bool(arrays.get("completed", status == "completed"))
@@ -209,3 +166,75 @@ class SimulationResult:
             end_time=float(arrays.get("end_time", t[-1])),
             road=str(arrays.get("road", "")),
         )
+
+
+def _read_arrays(path: Path, where: str) -> dict[str, np.ndarray]:
+    """All arrays of the NPZ archive at ``path`` (read with ``allow_pickle=False``), which
+    must hold the keys :data:`RUN_KEYS`; :class:`RunFileError` (one line) otherwise."""
+    if not path.is_file():
+        raise RunFileError(f"{where} does not exist")
+    try:
+        npz = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+        raise RunFileError(f"{where}: not a readable NPZ file ({_one_line(exc)})") from None
+    if not isinstance(npz, np.lib.npyio.NpzFile):
+        raise RunFileError(f"{where}: not an NPZ archive (it holds a single array)")
+    try:
+        with npz:
+            missing = [k for k in RUN_KEYS if k not in npz.files]
+            if missing:
+                raise RunFileError(
+                    f"{where}: missing key(s) {', '.join(missing)} (a run needs "
+                    f"{', '.join(RUN_KEYS)}; found {', '.join(npz.files) or 'none'})"
+                )
+            return {k: npz[k] for k in npz.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
+        if isinstance(exc, RunFileError):
+            raise
+        raise RunFileError(f"{where}: not a readable NPZ file ({_one_line(exc)})") from None
+
+
+def _checked_times(t: np.ndarray, where: str) -> np.ndarray:
+    """The output times [s] as floats: finite, strictly increasing, shape (n,), n >= 2."""
+    if t.ndim != 1 or t.size < 2 or not np.issubdtype(t.dtype, np.number):
+        raise RunFileError(
+            f"{where}: 't' must be numbers with shape (n,), n >= 2; got {t.shape}")
+    t = t.astype(float)
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise RunFileError(f"{where}: 't' must be finite and strictly increasing")
+    return t
+
+
+def _checked_names(names: np.ndarray, where: str) -> tuple[str, ...]:
+    """The coordinate names: a 1-D array of distinct strings."""
+    if names.ndim != 1 or names.dtype.kind not in "US":
+        raise RunFileError(f"{where}: 'q_names' must be a 1-D array of strings")
+    q_names = tuple(str(n) for n in names.astype(str))
+    if len(set(q_names)) != len(q_names):
+        dup = sorted({n for n in q_names if q_names.count(n) > 1})
+        raise RunFileError(
+            f"{where}: repeated coordinate name(s) {', '.join(dup)} in 'q_names'")
+    return q_names
+
+
+def _checked_coordinates(q: np.ndarray, shape: tuple[int, int], where: str) -> np.ndarray:
+    """The coordinates [m, rad] as floats: finite, of shape (len(t), len(q_names))."""
+    if q.ndim != 2 or q.shape != shape or not np.issubdtype(q.dtype, np.number):
+        raise RunFileError(
+            f"{where}: 'q' must have shape (len(t), len(q_names)) = "
+            f"({shape[0]}, {shape[1]}); got {q.shape}"
+        )
+    q = q.astype(float)
+    if not np.all(np.isfinite(q)):
+        raise RunFileError(f"{where}: 'q' has non-finite values")
+    return q
+
+
+def _optional(arrays: dict, key: str, shape: tuple[int, ...], where: str) -> np.ndarray:
+    """An optional array as floats of ``shape`` (SI units as saved), NaN where absent."""
+    value = arrays.get(key)
+    if value is None:
+        return np.full(shape, np.nan)
+    if value.shape != shape or not np.issubdtype(value.dtype, np.number):
+        raise RunFileError(f"{where}: '{key}' must be numbers of shape {shape}")
+    return value.astype(float)
