@@ -204,3 +204,18 @@ def test_nothing_below_the_cli_imports_it():
 def test_the_graph_sees_function_level_imports():
     # The checker itself: an import inside a function (cli's lazy plotting) is an edge.
     assert f"{PACKAGE}.viz.plots" in _imports()[f"{PACKAGE}.cli.eigen"]
+
+
+#: The project's limit on a function's length (argument tables aside: none is longer now).
+MAX_FUNCTION_LINES = 80
+
+
+def test_no_function_over_80_lines():
+    long = [
+        f"{name}:{node.lineno} {node.name} ({node.end_lineno - node.lineno + 1} lines)"
+        for name, (path, _) in _modules().items()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)
+        and node.end_lineno - node.lineno + 1 > MAX_FUNCTION_LINES
+    ]
+    assert not long, "functions over 80 lines: " + "; ".join(long)
