@@ -721,9 +721,12 @@ def test_empty_output_name_is_exit_2(tmp_path, capsys, no_model, flag):
 def test_over_long_output_name_is_exit_2_before_work(tmp_path, capsys, no_model):
     """A name the file system cannot hold (with atomic_write's temporary suffix) is refused
     up front, naming the limit, instead of 'File name too long' after the work (exit 1)."""
+    from motorider_pin.io import TEMPORARY_EXTRA
+
+    most = os.pathconf(tmp_path, "PC_NAME_MAX") - TEMPORARY_EXTRA  # 241 on ext4
     name = tmp_path / ("a" * 300 + ".json")
     code, _, err = run(["eigen", "benchmark", "--speeds", "0:1:2", "--json", name], capsys)
-    assert code == 2 and one_line(err) and "bytes; at most 241" in err, err
-    ok = tmp_path / ("b" * 236 + ".json")  # 241 bytes: the longest that fits
+    assert code == 2 and one_line(err) and f"bytes; at most {most}" in err, err
+    ok = tmp_path / ("b" * (most - 5) + ".json")  # the longest name that fits
     code, _, err = run(["eigen", "benchmark", "--speeds", "0:1:2", "--json", ok], capsys)
     assert code == 1 and "model" in err  # got past the checks to the (refused) model build
