@@ -17,7 +17,7 @@ from motorider_pin.control.gains import ControlGains, default_gains_path
 from motorider_pin.dynamics.kkt import mechanical_energy
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.model.vehicle import build_vehicle
-from motorider_pin.simulation.maneuvers import MANEUVERS, Maneuver
+from motorider_pin.simulation.maneuvers import MANEUVERS, Maneuver, symbolic_window
 from motorider_pin.simulation.reference import simulate
 
 pytestmark = pytest.mark.slow
@@ -174,7 +174,7 @@ def test_force_map_follows_the_python_actuators():
     m = MANEUVERS["corner"]()
     rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="biomechanical"))
     veh = rd.vehicle
-    loops = closed_loop._loops(rd, m, rigid_rolling_gains("biomechanical"), True)
+    loops = closed_loop._loops(rd, m, True)
     B = closed_loop.force_map(rd, loops)
     steer = next(lp for lp in loops if lp.name == "steer")
     assert [ch.coordinate for ch in steer.channels] == ["arms"]
@@ -188,10 +188,10 @@ def test_force_map_follows_the_python_actuators():
     leg = next(lp for lp in loops if lp.name == "leg")  # the hip muscles on the pelvis slide
     assert leg.group.name == "leg" and leg.muscle and B[veh.index("pelvis_y"), 6] == 1.0
     rd = ReducedDynamics(build_vehicle("seed-motorcycle", rider="upper_body"))
-    loops = closed_loop._loops(rd, m, rigid_rolling_gains("upper_body"), True)
+    loops = closed_loop._loops(rd, m, True)
     np.testing.assert_array_equal(closed_loop.force_map(rd, loops)[:, 0],
                                   arm_element(rd.vehicle))
-    loops = closed_loop._loops(rd, m, rigid_rolling_gains("upper_body"), False)
+    loops = closed_loop._loops(rd, m, False)
     assert closed_loop.force_map(rd, loops)[:, 0].tolist() == [
         float(c == "steer") for c in rd.vehicle.q_names]
 
@@ -490,7 +490,7 @@ def test_integrator_failure_keeps_what_was_computed(benchmark_reduced):
     ramp = 1e12
 
     def dist(t):
-        return {"steer": ramp * (t - 0.3) * closed_loop.symbolic_window(t, 0.3, 10.0)}
+        return {"steer": ramp * (t - 0.3) * symbolic_window(t, 0.3, 10.0)}
 
     m = Maneuver("blowup", lambda t: (0.0, 0.0), dist, initial_roll_rate=0.1, controlled=False)
     run = simulate(benchmark_reduced, m, 5.0, 1.0)

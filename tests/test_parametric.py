@@ -213,7 +213,6 @@ def test_motorider_sweep_parametric_matches_exact(rider, tyre, tmp_path, capsys,
     base = load_parameter_set("seed-motorcycle")
     if "suspension.front_stiffness" not in base.values:
         pytest.skip("the seed set has no front suspension")
-    monkeypatch.setattr(cli, "_COMMAND_MODULES", ("motorider_pin.sweep",))
     path = tmp_path / "grid.yaml"
     path.write_text(_grid(rider, tyre))
     store = tmp_path / "s.zarr"

@@ -68,9 +68,8 @@ def client():
 
 
 @pytest.fixture
-def sweep_cli(monkeypatch):
-    """``motorider`` with the sweep subcommand registered (as cli._COMMAND_MODULES does)."""
-    monkeypatch.setattr(cli, "_COMMAND_MODULES", ("motorider_pin.sweep",))
+def sweep_cli():
+    """``motorider`` with the sweep subcommand (registered statically by cli.main)."""
 
     def run(args, capsys):
         code = cli.main([str(a) for a in args])

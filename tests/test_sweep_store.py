@@ -76,9 +76,7 @@ def copy(clean, tmp_path) -> Path:
 
 
 @pytest.fixture
-def sweep_cli(monkeypatch, capsys):
-    monkeypatch.setattr(cli, "_COMMAND_MODULES", ("motorider_pin.sweep",))
-
+def sweep_cli(capsys):
     def run(*args):
         code = cli.main([str(a) for a in args])
         out = capsys.readouterr()

@@ -534,9 +534,7 @@ def test_run_columns_follow_names(tmp_path, good_run, benchmark_vehicle):
 
 # ---------------------------------------------------------------------------- CLI
 @pytest.fixture
-def cli(monkeypatch, capsys):
-    monkeypatch.setattr(mcli, "_COMMAND_MODULES", ("motorider_pin.cli.viz",))
-
+def cli(capsys):
     def run(*args):
         code = mcli.main([str(a) for a in args])
         out = capsys.readouterr()

@@ -44,8 +44,6 @@ _REGISTER = (
     _sweep_cli.register_cli,
     _tir_cli.register_cli,
 )
-#: Kept for code that patched it when commands were imported by name; no longer read.
-_COMMAND_MODULES: tuple[str, ...] = ()
 
 
 class _Parser(argparse.ArgumentParser):

@@ -77,10 +77,7 @@ from motorider_pin.dynamics.kkt import mechanical_energy
 from motorider_pin.dynamics.reduced import ReducedDynamics
 from motorider_pin.rider.groups import MuscleGroup, muscle_group
 from motorider_pin.rider.muscles import ActivationDynamics
-from motorider_pin.simulation.maneuvers import (  # symbolic_window: it lived here
-    NotTraceableError,
-    symbolic_window,  # noqa: F401
-)
+from motorider_pin.simulation.maneuvers import NotTraceableError
 from motorider_pin.simulation.seat import seat_pair_map
 from motorider_pin.tyres.laws import law_load, solve_dynamic_loads
 
@@ -332,14 +329,14 @@ def _unit(veh, coordinate: str) -> np.ndarray:
     return d
 
 
-def _loops(rd: ReducedDynamics, maneuver, gains, neural: bool) -> list[_Loop]:
+def _loops(rd: ReducedDynamics, maneuver, neural: bool) -> list[_Loop]:
     """The loops reference.py builds, from the loop table (:data:`~.control.loops.LOOPS`),
     with the same actuators: with ``neural`` and hands on the grips, the steer loop's arm
     muscles on the elbows and shoulders, one channel (:class:`~.control.arms.ArmSteering`);
     with ``neural`` and massless arms, the steer group acting along the arms' spring
     direction (:func:`~.control.arms.arm_element`); otherwise each loop's group (or ideal
-    torque) on its coordinate. ``gains`` is not read (kept for the callers): the actuators
-    do not depend on the gains, which the controller reads as the graph's symbols."""
+    torque) on its coordinate. The actuators do not depend on the gains, which the
+    controller reads as the graph's symbols."""
     veh = rd.vehicle
     arms, arm_dir = steer_actuators(rd, neural)
     out = []
@@ -804,7 +801,7 @@ def _build_graph(rd: ReducedDynamics, maneuver, gains, neural: bool) -> ClosedLo
     p = ca.SX.sym("p", len(names))
     sym = dict(zip(names, ca.vertsplit(p), strict=True))
     speed_s, gains_s = sym["speed"], SimpleNamespace(**{g: sym[g] for g in gain_names})
-    loops = _loops(rd, maneuver, gains_s, neural)
+    loops = _loops(rd, maneuver, neural)
     n_int = len(dict.fromkeys(LOOPS[lp.name].signal for lp in loops)) + 1
     n_m = sum(lp.n_muscles for lp in loops)
     z = ca.SX.sym("z", n + nu + nt + n_int + n_m)
